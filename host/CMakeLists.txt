@@ -1,0 +1,41 @@
+# host/: one small library per concept, so a test links only what it exercises.
+find_package(Vulkan REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(CLI11 REQUIRED)
+
+function(vkskel_module name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(${name} PUBLIC vkskel_shared glm::glm)
+endfunction()
+
+# Scene loading (tinygltf) -> vkskel::Scene.
+vkskel_module(vkskel_scene scene_gltf.cpp)
+target_link_libraries(vkskel_scene PRIVATE TinyGLTF::TinyGLTF)
+
+# Binned-SAH BVH and its CPU traversal.
+vkskel_module(vkskel_bvh bvh.cpp)
+
+# The `vkskel skeleton` subcommand: scene -> skeleton exports.
+vkskel_module(vkskel_skeleton_command skeleton_command.cpp)
+target_link_libraries(vkskel_skeleton_command PUBLIC vkskel_scene vkskel_skeleton vkskel_output)
+
+# Image and statistics output.
+vkskel_module(vkskel_output output_exr.cpp output_png.cpp atomic_file.cpp stats.cpp progress.cpp)
+target_include_directories(vkskel_output PRIVATE /usr/include/stb)
+target_link_libraries(vkskel_output PRIVATE OpenEXR::OpenEXR)
+
+# Vulkan: device, memory, pipelines, the wavefront renderer.
+vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp film.cpp)
+target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh)
+
+# Everything in host/ but main.cpp.
+add_library(vkskel_host INTERFACE)
+target_link_libraries(vkskel_host INTERFACE vkskel_scene vkskel_bvh vkskel_output vkskel_vulkan
+                                            vkskel_skeleton vkskel_skeleton_command)
+
+add_executable(vkskel main.cpp cli.cpp)
+target_link_libraries(vkskel PRIVATE vkskel_host CLI11::CLI11 Threads::Threads)
+set_target_properties(vkskel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(vkskel PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}")

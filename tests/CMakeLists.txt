@@ -1,0 +1,30 @@
+# One GoogleTest executable per test file:
+#   unit/      host and shared-header tests, no Vulkan device (also run under ASan/UBSan)
+#   skeleton/  the skeleton library (also run under ASan/UBSan)
+#   gpu/       tests that need a Vulkan device (lavapipe in CI), validation layers on
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VKSKEL_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR})
+set(VKSKEL_SAMPLES_DIR ${PROJECT_SOURCE_DIR}/../shared/gltf-samples)
+
+function(vkskel_tests folder label)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  foreach(source ${sources})
+    get_filename_component(name ${source} NAME_WE)
+    set(target ${folder}_${name})
+    add_executable(${target} ${source})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main Threads::Threads)
+    target_compile_definitions(${target} PRIVATE
+      VKSKEL_TEST_DATA="${VKSKEL_TEST_DATA}" VKSKEL_SAMPLES_DIR="${VKSKEL_SAMPLES_DIR}"
+      VKSKEL_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes" VKSKEL_BINARY="$<TARGET_FILE:vkskel>")
+    gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+vkskel_tests(unit unit vkskel_scene vkskel_bvh vkskel_output vkskel_shared)
+vkskel_tests(skeleton unit vkskel_skeleton)
+if(VKSKEL_GPU_TESTS)
+  vkskel_tests(gpu gpu vkskel_host)
+endif()
