@@ -3,6 +3,7 @@ find_package(Vulkan REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 function(vkskel_module name)
   add_library(${name} STATIC ${ARGN})
@@ -11,7 +12,7 @@ function(vkskel_module name)
 endfunction()
 
 # Scene loading (tinygltf) -> vkskel::Scene.
-vkskel_module(vkskel_scene scene_gltf.cpp)
+vkskel_module(vkskel_scene scene_gltf.cpp gltf_accessor.cpp scene.cpp)
 target_link_libraries(vkskel_scene PRIVATE TinyGLTF::TinyGLTF)
 
 # Binned-SAH BVH and its CPU traversal.
@@ -24,18 +25,27 @@ target_link_libraries(vkskel_skeleton_command PUBLIC vkskel_scene vkskel_skeleto
 # Image and statistics output.
 vkskel_module(vkskel_output output_exr.cpp output_png.cpp atomic_file.cpp stats.cpp progress.cpp)
 target_include_directories(vkskel_output PRIVATE /usr/include/stb)
-target_link_libraries(vkskel_output PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(vkskel_output PRIVATE OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
+
+# The command line (CLI11): argv -> Options / SkeletonCommandOptions.
+vkskel_module(vkskel_cli cli.cpp)
+target_link_libraries(vkskel_cli PRIVATE CLI11::CLI11)
+target_compile_definitions(vkskel_cli PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}")
 
 # Vulkan: device, memory, pipelines, the wavefront renderer.
 vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp film.cpp)
 target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh)
 
+# A whole headless render: scene -> BVH -> device -> wavefront -> image and stats.
+vkskel_module(vkskel_render render.cpp)
+target_link_libraries(vkskel_render PUBLIC vkskel_vulkan vkskel_output vkskel_scene vkskel_bvh)
+
 # Everything in host/ but main.cpp.
 add_library(vkskel_host INTERFACE)
 target_link_libraries(vkskel_host INTERFACE vkskel_scene vkskel_bvh vkskel_output vkskel_vulkan
-                                            vkskel_skeleton vkskel_skeleton_command)
+                                            vkskel_skeleton vkskel_skeleton_command vkskel_render)
 
-add_executable(vkskel main.cpp cli.cpp)
-target_link_libraries(vkskel PRIVATE vkskel_host CLI11::CLI11 Threads::Threads)
+add_executable(vkskel main.cpp)
+target_link_libraries(vkskel PRIVATE vkskel_host vkskel_cli Threads::Threads)
 set_target_properties(vkskel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(vkskel PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}")

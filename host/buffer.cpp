@@ -1,1 +1,88 @@
-// stub
+#include "host/buffer.h"
+
+#include <algorithm>
+
+#include "host/error.h"
+
+namespace vkskel {
+namespace {
+
+const vk::BufferUsageFlags STORAGE_USAGE =
+    vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eTransferSrc |
+    vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eIndirectBuffer;
+
+// The first memory type allowed by `bits` that has all of `wanted`; UINT32_MAX if none.
+uint32_t find_memory_type(const Device& device, uint32_t bits, vk::MemoryPropertyFlags wanted) {
+    auto props = device.physical().getMemoryProperties();
+    for (uint32_t i = 0; i < props.memoryTypeCount; ++i)
+        if ((bits & (1u << i)) && (props.memoryTypes[i].propertyFlags & wanted) == wanted) return i;
+    return UINT32_MAX;
+}
+
+// A plain host-visible buffer for staging copies.
+struct Staging {
+    vk::raii::Buffer buffer{nullptr};
+    vk::raii::DeviceMemory memory{nullptr};
+    void* mapped = nullptr;
+};
+
+Staging make_staging(const Device& device, vk::DeviceSize size) {
+    Staging staging;
+    staging.buffer = vk::raii::Buffer(
+        device.device(),
+        {{}, size, vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst});
+    auto needs = staging.buffer.getMemoryRequirements();
+    uint32_t type = find_memory_type(device, needs.memoryTypeBits,
+                                     vk::MemoryPropertyFlagBits::eHostVisible |
+                                         vk::MemoryPropertyFlagBits::eHostCoherent);
+    if (type == UINT32_MAX) throw Error(device.info().name + ": no host-visible memory");
+    staging.memory = vk::raii::DeviceMemory(device.device(), {needs.size, type});
+    staging.buffer.bindMemory(*staging.memory, 0);
+    staging.mapped = staging.memory.mapMemory(0, size);
+    return staging;
+}
+
+}  // namespace
+
+Buffer::Buffer(const Device& device, vk::DeviceSize size) : m_size(std::max<vk::DeviceSize>(size, 16)) {
+    m_buffer = vk::raii::Buffer(device.device(), {{}, m_size, STORAGE_USAGE});
+    auto needs = m_buffer.getMemoryRequirements();
+    // Prefer device-local memory the host can map (lavapipe, resizable BAR), then device-local.
+    auto local = vk::MemoryPropertyFlagBits::eDeviceLocal;
+    auto mappable = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+    uint32_t type = find_memory_type(device, needs.memoryTypeBits, local | mappable);
+    bool host_visible = type != UINT32_MAX;
+    if (!host_visible) type = find_memory_type(device, needs.memoryTypeBits, local);
+    if (type == UINT32_MAX) throw Error(device.info().name + ": no device-local memory for a buffer");
+    m_memory = vk::raii::DeviceMemory(device.device(), {needs.size, type});
+    m_buffer.bindMemory(*m_memory, 0);
+    if (host_visible) m_mapped = m_memory.mapMemory(0, m_size);
+}
+
+void Buffer::upload(const Device& device, const void* data, vk::DeviceSize bytes) {
+    if (bytes > m_size) throw Error("internal: upload larger than its buffer");
+    if (m_mapped) {
+        std::memcpy(m_mapped, data, bytes);
+        return;
+    }
+    Staging staging = make_staging(device, bytes);
+    std::memcpy(staging.mapped, data, bytes);
+    device.submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.copyBuffer(*staging.buffer, *m_buffer, vk::BufferCopy(0, 0, bytes));
+    });
+}
+
+void Buffer::download(const Device& device, void* data, vk::DeviceSize bytes) const {
+    if (bytes > m_size) throw Error("internal: download larger than its buffer");
+    if (m_mapped) {
+        std::memcpy(data, m_mapped, bytes);
+        return;
+    }
+    Staging staging = make_staging(device, bytes);
+    device.submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.copyBuffer(*m_buffer, *staging.buffer, vk::BufferCopy(0, 0, bytes));
+    });
+    std::memcpy(data, staging.mapped, bytes);
+}
+
+}  // namespace vkskel

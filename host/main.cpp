@@ -1,1 +1,49 @@
-int main() { return 0; }
+// vkskel: a glTF scene in, a path-traced image out. Parses the command line, runs the render
+// or the skeleton subcommand, and turns every error into one line on stderr.
+#include <iostream>
+
+#include "host/cli.h"
+#include "host/error.h"
+#include "host/render.h"
+#if __has_include("host/skeleton_command.h")
+#include "host/skeleton_command.h"
+#define HAVE_SKELETON_COMMAND 1
+#endif
+#include "host/vulkan.h"
+
+namespace {
+
+int run(const vkskel::ParseResult& parsed) {
+    using Kind = vkskel::ParseResult::Kind;
+#ifdef HAVE_SKELETON_COMMAND
+    if (parsed.kind == Kind::skeleton) return vkskel::run_skeleton_command(parsed.skeleton);
+#endif
+    if (parsed.render.list_devices) {
+        vkskel::print_devices();
+        return 0;
+    }
+    vkskel::install_interrupt_handler();
+    return vkskel::run_render(parsed.render);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    vkskel::ParseResult parsed = vkskel::parse_command_line(argc, argv);
+    if (parsed.kind == vkskel::ParseResult::Kind::exit) {
+        (parsed.exit_code == 0 ? std::cout : std::cerr) << parsed.message;
+        return parsed.exit_code;
+    }
+    try {
+        return run(parsed);
+    } catch (const vkskel::Error& e) {
+        std::cerr << "vkskel: " << e.what() << "\n";
+    } catch (const vk::SystemError& e) {
+        std::cerr << "vkskel: Vulkan error: " << e.what() << "\n";
+    } catch (const std::bad_alloc&) {
+        std::cerr << "vkskel: out of memory\n";
+    } catch (const std::exception& e) {
+        std::cerr << "vkskel: " << e.what() << "\n";
+    }
+    return 1;
+}

@@ -33,12 +33,14 @@ struct Material {
 };
 
 struct Camera {
-    std::string name;
+    std::string name;              // the node's name, else the glTF camera's, else "camera N"
     glm::vec3 position{0.0f};
     glm::vec3 forward{0, 0, -1};   // unit
     glm::vec3 up{0, 1, 0};         // unit, orthogonal to forward
     float yfov = 0.8f;             // radians
     float aspect = 0.0f;           // width / height; 0 when the file gives none
+    float znear = 0.0f;            // 0 when the file gives none
+    std::string camera_name;       // the glTF camera's own name (may be empty)
 };
 
 enum class PunctualType { Point, Spot, Directional };

@@ -23,7 +23,12 @@ function(vkskel_tests folder label)
   endforeach()
 endfunction()
 
-vkskel_tests(unit unit vkskel_scene vkskel_bvh vkskel_output vkskel_shared)
+# Statistical helpers (chi-square goodness of fit) for the sampling tests.
+add_library(vkskel_test_stats STATIC stats/chi2.cpp)
+target_include_directories(vkskel_test_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vkskel_test_stats PUBLIC glm::glm)
+
+vkskel_tests(unit unit vkskel_scene vkskel_bvh vkskel_output vkskel_cli vkskel_shared vkskel_test_stats)
 vkskel_tests(skeleton unit vkskel_skeleton)
 if(VKSKEL_GPU_TESTS)
   vkskel_tests(gpu gpu vkskel_host)

@@ -36,14 +36,6 @@ struct EmissiveTriangle {
     vec4 radiance;        // rgb emitted radiance, w = cumulative probability up to and including it
 };
 
-// The pinhole camera, world space.
-struct CameraParams {
-    vec4 position;        // xyz, w unused
-    vec4 forward;         // xyz unit, w = tan(yfov / 2)
-    vec4 right;           // xyz unit, w = aspect (width / height)
-    vec4 up;              // xyz unit, w unused
-};
-
 SHARED_END
 
 #ifdef __cplusplus
@@ -55,7 +47,6 @@ static_assert(sizeof(TriangleShading) == 80);
 static_assert(offsetof(TriangleShading, uv01) == 48 && offsetof(TriangleShading, uv2_ids) == 64);
 static_assert(sizeof(EmissiveTriangle) == 64);
 static_assert(offsetof(EmissiveTriangle, radiance) == 48);
-static_assert(sizeof(CameraParams) == 64);
 }  // namespace vkskel::shared
 #endif
 

@@ -1,0 +1,52 @@
+#pragma once
+// Storage buffers in device memory, and the copies in and out of them (direct when the
+// memory is host-visible, as on lavapipe; through a staging buffer otherwise).
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <vector>
+
+#include "host/device.h"
+
+namespace vkskel {
+
+class Buffer {
+public:
+    Buffer() = default;
+    // A device-local storage buffer of `size` bytes (at least 16), usable for transfers and
+    // indirect dispatch.
+    Buffer(const Device& device, vk::DeviceSize size);
+
+    vk::Buffer handle() const { return *m_buffer; }
+    vk::DeviceSize size() const { return m_size; }
+
+    void upload(const Device& device, const void* data, vk::DeviceSize bytes);
+    void download(const Device& device, void* data, vk::DeviceSize bytes) const;
+
+    template <typename T>
+    void upload(const Device& device, std::span<const T> items) {
+        upload(device, items.data(), items.size_bytes());
+    }
+    template <typename T>
+    std::vector<T> download(const Device& device, size_t count) const {
+        std::vector<T> items(count);
+        download(device, items.data(), count * sizeof(T));
+        return items;
+    }
+
+private:
+    vk::raii::Buffer m_buffer{nullptr};
+    vk::raii::DeviceMemory m_memory{nullptr};
+    vk::DeviceSize m_size = 0;
+    void* m_mapped = nullptr;  // non-null when the memory is host-visible
+};
+
+// A buffer holding `items` (or 16 zero bytes when empty: Vulkan has no empty buffers).
+template <typename T>
+Buffer make_buffer(const Device& device, const std::vector<T>& items) {
+    Buffer buffer(device, items.size() * sizeof(T));
+    if (!items.empty()) buffer.upload(device, std::span<const T>(items));
+    return buffer;
+}
+
+}  // namespace vkskel

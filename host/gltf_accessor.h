@@ -1,0 +1,39 @@
+#pragma once
+// Validated reads of glTF accessors; internal to vkskel_scene (scene_gltf.cpp).
+// Every offset, stride, count and index is checked against the buffers tinygltf holds before a
+// byte is read, and every size against a MemoryBudget before anything is allocated. Problems
+// throw vkskel::Error without the file name (load_scene adds it).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <tiny_gltf.h>
+
+namespace vkskel::gltf {
+
+// The bytes the loader holds, checked against LoadOptions::max_bytes before each allocation.
+class MemoryBudget {
+public:
+    explicit MemoryBudget(uint64_t limit) : m_limit(limit) {}
+    // Accounts count x size bytes for `what`; throws Error when the sum would pass the limit.
+    void take(uint64_t count, uint64_t size, const std::string& what);
+    uint64_t used() const { return m_used; }
+
+private:
+    uint64_t m_limit;
+    uint64_t m_used = 0;
+};
+
+// The element count of accessor `index` after checking that it exists.
+size_t accessor_count(const tinygltf::Model& model, int index, const std::string& what);
+
+// Reads accessor `index` as `components` floats per element (normalized integers are mapped to
+// [0, 1] or [-1, 1], other integers converted as they are), sparse substitution applied.
+std::vector<float> read_floats(const tinygltf::Model& model, int index, int components,
+                               const std::string& what, MemoryBudget& budget);
+
+// Reads a SCALAR accessor of unsigned 8/16/32-bit integers (primitive indices).
+std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index,
+                                   const std::string& what, MemoryBudget& budget);
+
+}  // namespace vkskel::gltf

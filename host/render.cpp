@@ -1,0 +1,145 @@
+#include "host/render.h"
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "host/bvh.h"
+#include "host/device.h"
+#include "host/error.h"
+#include "host/output_png.h"
+#include "host/progress.h"
+#include "host/scene_gltf.h"
+#include "host/stats.h"
+#include "host/upload.h"
+#include "host/wavefront.h"
+
+namespace vkskel {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+void on_interrupt(int) { g_interrupted = true; }
+
+// Seconds since `start` on the monotonic clock.
+double since(double start) { return monotonic_seconds() - start; }
+
+// The output path: --out, or <scene stem>.exr in the current directory.
+std::string output_path(const Options& options) {
+    if (!options.out.empty()) return options.out;
+    return std::filesystem::path(options.scene).stem().string() + ".exr";
+}
+
+// Resolution: --height, or from the camera's aspect ratio (square when it has none).
+void resolve_resolution(const Options& options, const Camera& camera, RenderSettings& settings) {
+    settings.width = options.width;
+    float aspect = camera.aspect > 0.0f ? camera.aspect : 1.0f;
+    float height = std::round(float(options.width) / aspect);
+    settings.height = options.height ? options.height : uint32_t(std::max(1.0f, height));
+    check_resolution(settings.width, settings.height);
+}
+
+RenderSettings make_settings(const Options& options, const Scene& scene) {
+    RenderSettings settings;
+    settings.camera = options.camera.empty() ? default_camera(scene) : choose_camera(scene, options.camera);
+    resolve_resolution(options, settings.camera, settings);
+    settings.seed = uint32_t(options.seed ^ (options.seed >> 32));
+    settings.max_depth = options.max_depth;
+    settings.nee = options.nee;
+    return settings;
+}
+
+// Samples until the spp is reached, the time is up, or SIGINT; returns the samples taken.
+uint32_t render_samples(Wavefront& wavefront, const Options& options, const RenderSettings& settings,
+                        double start) {
+    ProgressSettings ps;
+    ps.pixels = uint64_t(settings.width) * settings.height;
+    ps.spp = options.spp;
+    ps.time_limit = options.time.value_or(0.0);
+    ps.quiet = options.quiet;
+    Progress progress(std::cerr, stderr_is_terminal(), ps);
+    uint32_t spp = 0;
+    while (spp < options.spp && !g_interrupted) {
+        if (options.time && spp > 0 && since(start) >= *options.time) break;
+        wavefront.render_sample(spp++);
+        RayCounts rays = wavefront.ray_counts();
+        progress.update(spp * ps.pixels, rays.extension + rays.shadow);
+    }
+    RayCounts rays = wavefront.ray_counts();
+    progress.finish(spp * ps.pixels, rays.extension + rays.shadow);
+    return spp;
+}
+
+RunStats base_stats(const Options& options, const Device& device, const RenderSettings& settings) {
+    RunStats stats;
+    stats.version = version_string();
+    stats.device = DeviceStats{device.info().name, device.info().type};
+    stats.scene = options.scene;
+    stats.width = settings.width;
+    stats.height = settings.height;
+    stats.seed = options.seed;
+    stats.sampling = options.sampling;
+    return stats;
+}
+
+}  // namespace
+
+void install_interrupt_handler() { std::signal(SIGINT, on_interrupt); }
+
+void print_devices() {
+    for (const auto& d : list_devices())
+        std::cout << d.index << ": " << d.name << " (" << d.type << ", " << d.driver << ")\n";
+}
+
+int run_render(const Options& options) {
+    double start = monotonic_seconds();
+    std::string out = output_path(options);
+    if (options.sampling == "skeleton")
+        throw Error("--sampling skeleton: skeleton guidance is not available yet; use brdf");
+    if (options.sampling == "mis" && !options.quiet)
+        std::cerr << "vkskel: note: skeleton guidance is not available yet; mis samples the BRDF alone\n";
+
+    Scene scene = load_scene(options.scene);
+    RenderSettings settings = make_settings(options, scene);
+    double seconds_load = since(start);
+
+    double t = monotonic_seconds();
+    Bvh bvh = build_bvh(scene.positions);
+    GpuScene gpu = build_gpu_scene(scene, bvh);
+    double seconds_bvh = since(t);
+
+    t = monotonic_seconds();
+    Device device({options.device, options.validate});
+    SceneBuffers buffers = upload_scene(device, gpu, bvh);
+    Wavefront wavefront(device, buffers, uint32_t(gpu.lights.size()), settings);
+    double seconds_pipelines = since(t);
+
+    t = monotonic_seconds();
+    uint32_t spp = render_samples(wavefront, options, settings, t);
+    double seconds_render = since(t);
+
+    Image image = wavefront.film().read(device, spp);
+    ImageMetadata meta{spp, options.seed, version_string(), options.scene, options.sampling};
+    write_image(out, image, meta, options.exposure);
+
+    if (device.validation_messages() > 0)
+        throw Error(std::to_string(device.validation_messages()) + " Vulkan validation messages");
+    if (!options.stats.empty()) {
+        RunStats stats = base_stats(options, device, settings);
+        stats.spp = spp;
+        RayCounts rays = wavefront.ray_counts();
+        stats.rays = rays;
+        stats.seconds = {seconds_load, seconds_bvh, {}, {}, {}, seconds_pipelines, seconds_render, since(start)};
+        stats.mrays_per_second = double(rays.extension + rays.shadow) / std::max(seconds_render, 1e-9) * 1e-6;
+        write_stats(options.stats, stats);
+    }
+    if (g_interrupted) {
+        std::cerr << "vkskel: interrupted; wrote " << out << " with " << spp << " spp\n";
+        return 130;
+    }
+    return 0;
+}
+
+}  // namespace vkskel

@@ -1,0 +1,61 @@
+#pragma once
+// The wavefront path tracer: a bounded pool of paths in buffers and, per bounce, the kernel
+// sequence camera rays -> intersect -> misses and emitter hits -> shade (sample + NEE) ->
+// shadow rays -> film, linked by queues whose counters live on the device.
+#include <cstdint>
+#include <memory>
+
+#include "host/buffer.h"
+#include "host/film.h"
+#include "host/pipeline.h"
+#include "host/stats.h"
+#include "host/upload.h"
+#include "shared/wavefront.h"
+
+namespace vkskel {
+
+struct RenderSettings {
+    uint32_t width = 512, height = 512;
+    uint32_t seed = 0;
+    uint32_t max_depth = 64;
+    bool nee = true;
+    Camera camera;
+    uint32_t pool_paths = 0;  // 0: as many as the device's storage-buffer range allows
+};
+
+class Wavefront {
+public:
+    Wavefront(const Device& device, const SceneBuffers& scene, uint32_t light_count,
+              const RenderSettings& settings);
+
+    // Adds sample `sample_index` to every pixel of the film; returns when it is done.
+    void render_sample(uint32_t sample_index);
+
+    const Film& film() const { return m_film; }
+    RayCounts ray_counts() const;
+
+private:
+    void record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t wave_size,
+                     uint32_t sample_index) const;
+    void record_bounce(vk::CommandBuffer cmd, shared::WavefrontPush push, bool shade) const;
+    void dispatch(vk::CommandBuffer cmd, const char* kernel, const shared::WavefrontPush& push,
+                  uint32_t groups) const;
+    void dispatch_queue(vk::CommandBuffer cmd, const char* kernel,
+                        const shared::WavefrontPush& push, uint32_t queue) const;
+    void queue_args(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t mask) const;
+
+    const Device& m_device;
+    RenderSettings m_settings;
+    uint32_t m_pool;
+    Kernels m_kernels;
+    Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_shadow_queue;
+    Film m_film;
+    vk::raii::CommandPool m_command_pool{nullptr};
+    vk::raii::CommandBuffers m_commands{nullptr};
+    vk::raii::Fence m_fence{nullptr};
+};
+
+// The camera as the kernels see it, for an image of width x height.
+shared::RenderParams make_render_params(const RenderSettings& settings, uint32_t light_count);
+
+}  // namespace vkskel

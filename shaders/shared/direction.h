@@ -1,0 +1,102 @@
+// The one direction-sampling interface of a path vertex (DESIGN.md §4): a one-sample mixture
+// that picks the guide lobe (the skeleton's power-cosine lobe towards a point) with probability
+// c and the BRDF otherwise, and divides by the mixture pdf c p_guide + (1 - c) p_brdf. The same
+// direction_pdf enters the MIS weight against light sampling. With c = 0 it is the BRDF alone.
+//
+// Frame and directions as in brdf.h: local shading frame (normal +z), wo towards the viewer,
+// wi away from the surface. The guide axis is a unit vector in the same frame.
+#ifndef VKSKEL_SHARED_DIRECTION_H
+#define VKSKEL_SHARED_DIRECTION_H
+
+#include "shared/brdf.h"
+#include "shared/prelude.h"
+#include "shared/sampling.h"
+
+SHARED_BEGIN
+
+// The second strategy: a power-cosine lobe around `axis`, chosen with `probability` (c).
+// The caller sets c = 0 where it does not apply and keeps c < 1, so that the BRDF covers
+// every direction where f > 0.
+struct GuideLobe {
+    vec3 axis;
+    float exponent;
+    float probability;
+};
+
+// No guidance: the BRDF alone.
+SHARED_INLINE GuideLobe guide_lobe_none() {
+    GuideLobe g;
+    g.axis = vec3(0.0f, 0.0f, 1.0f);
+    g.exponent = 1.0f;
+    g.probability = 0.0f;
+    return g;
+}
+
+// A lobe of the given exponent around a unit axis, chosen with probability c.
+SHARED_INLINE GuideLobe guide_lobe(vec3 axis, float exponent, float c) {
+    GuideLobe g;
+    g.axis = axis;
+    g.exponent = exponent;
+    g.probability = c;
+    return g;
+}
+
+// One sampled direction: weight = f cos / pdf, pdf = direction_pdf(wo, wi); pdf = 0: none.
+struct DirectionSample {
+    vec3 wi;
+    vec3 weight;
+    float pdf;
+    bool is_delta;
+};
+
+// The guide lobe's own density at wi (0 when unused).
+SHARED_INLINE float guide_pdf(GuideLobe g, vec3 wi) {
+    return g.probability > 0.0f ? power_cosine_around_pdf(g.axis, wi, g.exponent) : 0.0f;
+}
+
+// The mixture pdf c p_guide(wi) + (1 - c) p_brdf(wo, wi), solid angle, for any wi.
+SHARED_INLINE float direction_pdf(Material m, vec3 wo, vec3 wi, GuideLobe g) {
+    float c = g.probability;
+    return c * guide_pdf(g, wi) + (1.0f - c) * brdf_pdf(m, wo, wi);
+}
+
+// A direction from the guide lobe (u.y, u.z), weighted by the mixture pdf; below the surface
+// it keeps its pdf (the mixture did produce it) and gets weight 0.
+SHARED_INLINE DirectionSample sample_guide_direction(Material m, vec3 wo, GuideLobe g, vec2 v) {
+    DirectionSample s;
+    s.wi = sample_power_cosine_around(g.axis, g.exponent, v);
+    s.pdf = direction_pdf(m, wo, s.wi, g);
+    s.weight = s.pdf > 0.0f ? brdf_eval(m, wo, s.wi) * (max(s.wi.z, 0.0f) / s.pdf) : vec3(0.0f);
+    s.is_delta = false;
+    return s;
+}
+
+// A direction from the BRDF, reweighted from the BRDF's pdf to the mixture pdf
+// (f cos = weight_brdf pdf_brdf).
+SHARED_INLINE DirectionSample sample_brdf_direction(Material m, vec3 wo, GuideLobe g, vec3 u) {
+    BrdfSample b = brdf_sample(m, wo, u);
+    DirectionSample s;
+    s.wi = b.wi;
+    s.weight = b.weight;
+    s.pdf = b.pdf;
+    s.is_delta = b.is_delta;
+    float c = g.probability;
+    if (c > 0.0f && b.pdf > 0.0f && !b.is_delta) {
+        s.pdf = c * guide_pdf(g, b.wi) + (1.0f - c) * b.pdf;
+        s.weight = b.weight * (b.pdf / s.pdf);
+    }
+    return s;
+}
+
+// Sample the mixture: u.x < c picks the guide lobe, else u.x is rescaled to [0, 1) and
+// reused by the BRDF for its lobe choice; (u.y, u.z) give the direction.
+SHARED_INLINE DirectionSample sample_direction(Material m, vec3 wo, GuideLobe g, vec3 u) {
+    float c = g.probability;
+    if (u.x < c) return sample_guide_direction(m, wo, g, vec2(u.y, u.z));
+    float ux = c > 0.0f ? min((u.x - c) / (1.0f - c), 0.99999994f) : u.x;
+    return sample_brdf_direction(m, wo, g, vec3(ux, u.y, u.z));
+}
+
+SHARED_END
+
+#endif

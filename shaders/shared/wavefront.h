@@ -1,0 +1,122 @@
+// The wavefront's state as it lives in buffers: paths, queues, shadow rays, the film, and the
+// binding numbers and push constants every kernel shares (one descriptor set for all).
+#ifndef VKSKEL_SHARED_WAVEFRONT_H
+#define VKSKEL_SHARED_WAVEFRONT_H
+
+#include "shared/prelude.h"
+
+SHARED_BEGIN
+
+// Descriptor set 0: one storage buffer per binding, the same layout for every kernel.
+const uint BINDING_BVH_NODES = 0u;       // as BVH_BINDING_NODES in shared/bvh.h
+const uint BINDING_BVH_TRIANGLES = 1u;   // as BVH_BINDING_TRIANGLES
+const uint BINDING_PARAMS = 2u;          // RenderParams
+const uint BINDING_SHADING = 3u;         // TriangleShading[]
+const uint BINDING_MATERIALS = 4u;       // Material[]
+const uint BINDING_LIGHTS = 5u;          // EmissiveTriangle[]
+const uint BINDING_PATHS = 6u;           // PathState[]
+const uint BINDING_QUEUES = 7u;          // Queues
+const uint BINDING_RAY_QUEUE = 8u;       // uint[] path indices
+const uint BINDING_MATERIAL_QUEUE = 9u;  // uint[] path indices
+const uint BINDING_SHADOW_QUEUE = 10u;   // ShadowRay[]
+const uint BINDING_FILM = 11u;           // FilmPixel[]
+const uint BINDING_COUNT = 12u;
+
+const uint WORKGROUP_SIZE = 64u;
+
+// Queue identifiers (index into Queues arrays).
+const uint QUEUE_RAY = 0u;
+const uint QUEUE_MATERIAL = 1u;
+const uint QUEUE_SHADOW = 2u;
+const uint QUEUE_COUNT = 3u;
+
+// Random-number dimensions within one bounce.
+const uint DIM_PIXEL_JITTER = 0u;   // 2 dimensions
+const uint DIM_LIGHT_CHOICE = 2u;
+const uint DIM_LIGHT_POINT = 3u;    // 2
+const uint DIM_DIRECTION = 5u;      // 3: strategy / lobe choice and the direction
+const uint DIM_ROULETTE = 8u;
+const uint DIMENSIONS_PER_BOUNCE = 16u;
+
+// RenderParams.flags
+const uint RENDER_NEE = 1u;
+
+// PathState.direction.w flags
+const uint PATH_SPECULAR_BOUNCE = 1u;
+
+// Constant for a whole render: written once by the host.
+struct RenderParams {
+    vec4 camera_position;   // xyz, w = tan(yfov / 2)
+    vec4 camera_forward;    // xyz unit, w = aspect (width / height)
+    vec4 camera_right;      // xyz unit
+    vec4 camera_up;         // xyz unit
+    uvec4 image;            // x width, y height, z seed, w flags
+    uvec4 limits;           // x max depth, y light count, z rr start depth, w unused
+};
+
+// Per dispatch.
+struct WavefrontPush {
+    uint wave_start;        // first pixel of this wave
+    uint wave_size;         // paths in this wave
+    uint sample_index;
+    uint bounce;
+    uint queue_mask;        // queue_args: the queues to snapshot and reset
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+// One path of the wave; path i traces pixel wave_start + i.
+struct PathState {
+    vec4 origin;            // xyz ray origin, w = solid-angle pdf of the direction sampled there
+    vec4 direction;         // xyz unit, w = bits(flags)
+    vec4 throughput;        // rgb, w unused
+    vec4 radiance;          // rgb accumulated, w unused
+    vec4 hit;               // x = t (< 0: miss), y = bits(triangle), zw = barycentrics
+    vec4 albedo;            // first hit: rgb albedo, w = depth (distance to first hit)
+    vec4 normal;            // first hit: xyz shading normal
+};
+
+// A shadow ray and what it carries if unoccluded.
+struct ShadowRay {
+    vec4 origin;            // xyz, w = tmax
+    vec4 direction;         // xyz unit, w = bits(path index)
+    vec4 contribution;      // rgb, w unused
+};
+
+// Queue counters: count is pushed to by producers; snapshot is what consumers read
+// (taken, and count reset, by the queue_args kernel between stages); dispatch holds the
+// indirect dispatch arguments (x, y, z, unused) for each queue.
+// totals counts the rays traced over the whole render as 64-bit (lo, hi) pairs:
+// xy extension rays, zw shadow rays.
+struct Queues {
+    uvec4 count;
+    uvec4 snapshot;
+    uvec4 dispatch[3];
+    uvec4 totals;
+};
+
+// Film sums over samples.
+struct FilmPixel {
+    vec4 radiance;          // rgb sum, w unused
+    vec4 radiance_sq;       // rgb sum of squares (for the variance of the mean), w unused
+    vec4 albedo;            // rgb sum, w = depth sum
+    vec4 normal;            // xyz sum, w unused
+};
+
+SHARED_END
+
+#ifdef __cplusplus
+#include <cstddef>
+namespace vkskel::shared {
+static_assert(sizeof(RenderParams) == 96 && offsetof(RenderParams, image) == 64);
+static_assert(sizeof(WavefrontPush) == 32);
+static_assert(sizeof(PathState) == 112 && offsetof(PathState, hit) == 64);
+static_assert(sizeof(ShadowRay) == 48);
+static_assert(sizeof(Queues) == 96 && offsetof(Queues, dispatch) == 32);
+static_assert(offsetof(Queues, totals) == 80);
+static_assert(sizeof(FilmPixel) == 64);
+}  // namespace vkskel::shared
+#endif
+
+#endif

@@ -1,0 +1,13 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Shadow rays: an unoccluded one adds its light sample's contribution to its path.
+#include "wf_common.glsl"
+
+void main() {
+    uint entry = queue_entry(QUEUE_SHADOW);
+    if (entry == INVALID_INDEX) return;
+    ShadowRay ray = shadow_queue[entry];
+    if (trace_occluded(ray.origin.xyz, ray.direction.xyz, ray.origin.w)) return;
+    uint path = floatBitsToUint(ray.direction.w);
+    paths[path].radiance.rgb += ray.contribution.rgb;
+}

@@ -1,0 +1,119 @@
+#pragma once
+// The cubical complex Φ(void)⁻ in Khalimsky coordinates: a (2nx+1)(2ny+1)(2nz+1) grid of cells,
+// a cell's dimension being the number of its odd coordinates; voxel (i,j,k) is the cube
+// (2i+1, 2j+1, 2k+1). One byte per cell holds its state and its type (which coordinates are
+// odd). The grid is padded with one layer of absent cells on every side, so neighbour offsets
+// never need a bounds check.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "skeleton/grid.h"
+#include "skeleton/parallel.h"
+
+namespace vkskel::skeleton {
+
+// Bits of a cell's state byte.
+namespace cell {
+inline constexpr uint8_t present = 1;     // the face is in X
+inline constexpr uint8_t protect = 2;     // the face is in W: never removed
+inline constexpr uint8_t border = 4;      // the face is in Border(X) of the current iteration
+inline constexpr uint8_t queued = 8;      // the face is on the collapse's candidate list
+inline constexpr int type_shift = 4;      // bits 4..6: x, y, z coordinate odd
+inline constexpr uint8_t type_mask = 7 << type_shift;
+inline int type(uint8_t state) { return (state >> type_shift) & 7; }
+inline int dimension_of_type(int type) { return (type & 1) + ((type >> 1) & 1) + ((type >> 2) & 1); }
+}  // namespace cell
+
+// Neighbour offsets of one cell type (index deltas in the padded grid).
+struct CellNeighbours {
+    int dimension = 0;
+    int face_count = 0;                   // proper faces one dimension down
+    std::array<int64_t, 6> faces{};
+    int coface_count = 0;                 // proper cofaces one dimension up
+    std::array<int64_t, 6> cofaces{};
+    std::array<uint8_t, 6> coface_axis{};  // axis along which the coface lies
+    std::array<int8_t, 6> coface_sign{};   // +1 when the coface lies at +axis
+    int star_count = 0;                   // every cell strictly containing this one
+    std::array<int64_t, 26> star{};
+};
+
+class CellGrid {
+public:
+    CellGrid() = default;
+    // A grid of absent cells for a voxel grid of the given dimensions.
+    explicit CellGrid(glm::ivec3 voxel_dims);
+    // Φ(void)⁻: every void cube with all its faces.
+    static CellGrid from_void(glm::ivec3 voxel_dims, const std::vector<uint8_t>& void_mask,
+                              WorkerPool& pool);
+
+    glm::ivec3 voxel_dims() const { return m_voxel_dims; }
+    glm::ivec3 khalimsky_dims() const { return 2 * m_voxel_dims + 1; }
+    glm::ivec3 padded_dims() const { return 2 * m_voxel_dims + 3; }
+    size_t cell_count() const { return m_cells; }  // padded
+    int64_t stride(int axis) const { return m_stride[axis]; }
+
+    // Index of the cell at Khalimsky coordinates k (0 <= k < khalimsky_dims()).
+    uint32_t index(glm::ivec3 k) const {
+        return static_cast<uint32_t>((k.x + 1) + m_stride[1] * (k.y + 1) + m_stride[2] * (k.z + 1));
+    }
+    // Khalimsky coordinates of a cell (a division; not for inner loops).
+    glm::ivec3 coords(uint32_t index) const;
+
+    uint8_t* data() { return m_state.get(); }
+    const uint8_t* data() const { return m_state.get(); }
+    uint8_t state(uint32_t i) const { return m_state[i]; }
+    // A relaxed atomic view of one state byte, for the parallel phases.
+    std::atomic_ref<uint8_t> atomic(uint32_t i) const { return std::atomic_ref<uint8_t>(m_state[i]); }
+    bool present(uint32_t i) const { return load(i) & cell::present; }
+    uint8_t load(uint32_t i) const { return atomic(i).load(std::memory_order_relaxed); }
+    int dimension(uint32_t i) const { return cell::dimension_of_type(cell::type(m_state[i])); }
+    const CellNeighbours& neighbours(uint8_t state) const { return m_tables[cell::type(state)]; }
+
+    // Number of present proper cofaces of cell i; *unique gets the table slot of the last one.
+    int present_cofaces(uint32_t i, int* unique) const {
+        const CellNeighbours& n = neighbours(m_state[i]);
+        int count = 0;
+        for (int s = 0; s < n.coface_count; ++s) {
+            if (load(static_cast<uint32_t>(i + n.cofaces[s])) & cell::present) ++count, *unique = s;
+        }
+        return count;
+    }
+
+    // Present cells per dimension (0..3).
+    std::array<uint64_t, 4> count_by_dimension(WorkerPool& pool) const;
+    // Unpadded presence bytes, x fastest (the COMPLEX.raw format).
+    std::vector<uint8_t> presence_raw() const;
+    // Sets or clears a state bit on every cell.
+    void clear_bits(uint8_t bits, WorkerPool& pool);
+
+    // Calls fn(index, khalimsky coords) for every cell of the unpadded grid, plane by plane
+    // (z planes split among the pool's threads; fn gets the thread too).
+    template <class Fn>
+    void for_each_cell(WorkerPool& pool, Fn&& fn) const {
+        const glm::ivec3 k = khalimsky_dims();
+        pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int thread, size_t begin, size_t end) {
+            for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
+                for (int b = 0; b < k.y; ++b) {
+                    uint32_t i = index({0, b, c});
+                    for (int a = 0; a < k.x; ++a, ++i) fn(thread, i, glm::ivec3(a, b, c));
+                }
+            }
+        });
+    }
+
+private:
+    void build_tables();
+
+    glm::ivec3 m_voxel_dims{0};
+    size_t m_cells = 0;
+    std::array<int64_t, 3> m_stride{};
+    std::unique_ptr<uint8_t[]> m_state;
+    std::array<CellNeighbours, 8> m_tables{};
+};
+
+}  // namespace vkskel::skeleton

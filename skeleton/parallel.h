@@ -1,0 +1,44 @@
+#pragma once
+// A small pool of worker threads for the data-parallel stages: the caller takes part, work is
+// split into one contiguous chunk per thread, and small jobs run on the caller alone.
+#include <condition_variable>
+#include <cstddef>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace vkskel::skeleton {
+
+class WorkerPool {
+public:
+    // threads <= 0: one per hardware thread.
+    explicit WorkerPool(int threads = 0);
+    ~WorkerPool();
+    WorkerPool(const WorkerPool&) = delete;
+    WorkerPool& operator=(const WorkerPool&) = delete;
+
+    int size() const { return static_cast<int>(m_workers.size()) + 1; }
+
+    // Calls fn(thread, begin, end) on contiguous chunks covering [0, n); on the caller alone
+    // (thread 0, one chunk) when n < min_parallel or the pool has one thread.
+    void for_chunks(size_t n, size_t min_parallel,
+                    const std::function<void(int, size_t, size_t)>& fn);
+
+    // Calls fn(thread) once on every thread of the pool, the caller being thread 0.
+    void run_all(const std::function<void(int)>& fn);
+
+private:
+    void worker_loop(int thread);
+
+    std::vector<std::thread> m_workers;
+    std::mutex m_mutex;
+    std::condition_variable m_start;
+    std::condition_variable m_done;
+    const std::function<void(int)>* m_job = nullptr;
+    unsigned long m_generation = 0;
+    int m_pending = 0;
+    bool m_stop = false;
+};
+
+}  // namespace vkskel::skeleton

@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "host/scene_gltf.h"
+TEST(SceneGltf, Placeholder) {}
