@@ -19,7 +19,9 @@ namespace {
     throw Error("cannot write '" + path + "': " + reason);
 }
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+    return std::strerror(errno);
+}
 
 // A hidden name beside path that no other writer (thread or process) uses at the same time.
 std::string temp_name(const std::string& path, unsigned attempt) {

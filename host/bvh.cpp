@@ -1,5 +1,6 @@
 // Binned-SAH BVH build (Wald 2007: centroids binned per axis, the cheapest plane by the surface
-// area heuristic) into the child-pair layout of shaders/shared/bvh.h, and the CPU traversal.
+// area heuristic) of a binary tree, collapsed two levels at a time into the 4-wide quantised
+// layout of shaders/shared/bvh.h; and the CPU traversal.
 #include "host/bvh.h"
 
 #include <algorithm>
@@ -13,7 +14,6 @@
 namespace vkskel {
 namespace {
 
-using shared::BVH_INTERIOR;
 using shared::BvhNode;
 using shared::BvhTriangle;
 
@@ -21,6 +21,9 @@ using shared::BvhTriangle;
 constexpr int kBinCount = 32;
 constexpr float kNodeCost = 1.0f;
 constexpr float kTriangleCost = 1.0f;
+// The binary tree's interior nodes stay at most this deep, so that the 4-wide one (half as
+// deep) never holds more than BVH_STACK_SIZE entries on the traversal stack.
+constexpr uint32_t kMaxBinaryDepth = 2 * (shared::BVH_STACK_SIZE / 3) + 1;
 // Subtrees at least this large are built on a second thread, down to kParallelDepth.
 constexpr uint32_t kParallelMinTriangles = 1u << 14;
 constexpr uint32_t kParallelDepth = 3;
@@ -49,11 +52,15 @@ struct PrimRef {
     uint32_t index;
 };
 
-// A built subtree as its parent stores it.
-struct Child {
+// A node of the binary tree: a leaf (count > 0) with triangles [first, first + count), or an
+// interior node with children left and right.
+struct BinaryNode {
     Box box;
-    uint32_t ref = 0;
+    uint32_t first_or_left = 0;
+    uint32_t right = 0;
     uint32_t count = 0;
+
+    bool leaf() const { return count > 0; }
 };
 
 // The cheapest binned split of a range: left is bins [0, bin) along axis.
@@ -77,11 +84,9 @@ struct Binning {
 
 uint32_t ceil_log2(uint32_t n) { return n <= 1 ? 0 : std::bit_width(n - 1); }
 
-// Whether a subtree of n triangles at this child-pair depth can always stay within the stack
-// (median splits from here on add at most ceil(log2 n) - 1 levels).
-bool fits_stack(uint32_t depth, uint32_t n) {
-    return depth + ceil_log2(n) <= shared::BVH_STACK_SIZE + 1;
-}
+// Whether a subtree of n triangles rooted at this depth can always stay within kMaxBinaryDepth
+// (median splits from here on add at most ceil(log2 n) - 1 levels of interior nodes).
+bool fits_depth(uint32_t depth, uint32_t n) { return depth + ceil_log2(n) <= kMaxBinaryDepth + 1; }
 
 bool is_finite(glm::vec3 p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
@@ -90,27 +95,6 @@ float pad_up(float x) { return x + (std::abs(x) * kPadRelative + kPadAbsolute); 
 
 glm::vec3 pad_down(glm::vec3 p) { return {pad_down(p.x), pad_down(p.y), pad_down(p.z)}; }
 glm::vec3 pad_up(glm::vec3 p) { return {pad_up(p.x), pad_up(p.y), pad_up(p.z)}; }
-
-// A child slot that no ray enters in practice and that holds no triangle.
-Child empty_child() {
-    Child child;
-    child.box.lo = child.box.hi = glm::vec3(FLT_MAX);
-    return child;
-}
-
-// The node holding two children, their bounds padded outwards.
-BvhNode make_node(const Child& a, const Child& b) {
-    BvhNode node;
-    node.lo0 = a.box.empty() ? a.box.lo : pad_down(a.box.lo);
-    node.hi0 = a.box.empty() ? a.box.hi : pad_up(a.box.hi);
-    node.ref0 = a.ref;
-    node.count0 = a.count;
-    node.lo1 = b.box.empty() ? b.box.lo : pad_down(b.box.lo);
-    node.hi1 = b.box.empty() ? b.box.hi : pad_up(b.box.hi);
-    node.ref1 = b.ref;
-    node.count1 = b.count;
-    return node;
-}
 
 // The triangle's corners, collapsed to the origin when any is not finite.
 std::array<glm::vec3, 3> corners(std::span<const glm::vec3> positions, size_t triangle) {
@@ -131,14 +115,15 @@ std::vector<PrimRef> make_prims(std::span<const glm::vec3> positions, uint32_t c
     return prims;
 }
 
-// Builds subtrees over a shared array of PrimRefs; each builder owns the ranges it is given.
+// Builds binary subtrees over a shared array of PrimRefs; each builder owns the ranges it is
+// given and appends the nodes it makes to its own array.
 class Builder {
 public:
     explicit Builder(std::vector<PrimRef>& prims) : m_prims(prims) {}
 
-    // Builds [begin, end) at this child-pair depth; its nodes are appended to nodes().
-    Child build(uint32_t begin, uint32_t end, uint32_t depth);
-    std::vector<BvhNode>& nodes() { return m_nodes; }
+    // Builds [begin, end) rooted at this depth; returns the index of its root in nodes().
+    uint32_t build(uint32_t begin, uint32_t end, uint32_t depth);
+    std::vector<BinaryNode>& nodes() { return m_nodes; }
 
 private:
     void measure(uint32_t begin, uint32_t end, Box& box, Box& centroids) const;
@@ -147,11 +132,11 @@ private:
     uint32_t split(uint32_t begin, uint32_t end, uint32_t depth, const Box& box,
                    const Box& centroids);
     uint32_t split_median(uint32_t begin, uint32_t end, const Box& centroids);
-    Child build_children(uint32_t begin, uint32_t mid, uint32_t end, uint32_t depth, Box box);
-    void append(std::vector<BvhNode>& nodes, Child& child);
+    void build_children(uint32_t node, uint32_t mid, uint32_t end, uint32_t depth);
+    uint32_t append(const std::vector<BinaryNode>& nodes, uint32_t root);
 
     std::vector<PrimRef>& m_prims;
-    std::vector<BvhNode> m_nodes;
+    std::vector<BinaryNode> m_nodes;
 };
 
 // The bounds of the triangles and of their centroids.
@@ -234,8 +219,8 @@ uint32_t Builder::split(uint32_t begin, uint32_t end, uint32_t depth, const Box&
     SahSplit sah = find_sah_split(begin, end, box, binning);
     bool leaf_is_cheaper = kTriangleCost * float(n) <= sah.cost;
     if (n <= kBvhMaxLeafSize && leaf_is_cheaper) return end;
-    bool sah_fits = fits_stack(depth + 1, sah.left_count) &&
-                    fits_stack(depth + 1, n - sah.left_count);
+    bool sah_fits = fits_depth(depth + 1, sah.left_count) &&
+                    fits_depth(depth + 1, n - sah.left_count);
     if (sah.axis < 0 || !sah_fits) return split_median(begin, end, centroids);
     auto first = m_prims.begin() + begin;
     auto mid = std::partition(first, m_prims.begin() + end, [&](const PrimRef& prim) {
@@ -244,47 +229,175 @@ uint32_t Builder::split(uint32_t begin, uint32_t end, uint32_t depth, const Box&
     return uint32_t(mid - m_prims.begin());
 }
 
-Child Builder::build(uint32_t begin, uint32_t end, uint32_t depth) {
-    Box box;
-    Box centroids;
-    measure(begin, end, box, centroids);
-    uint32_t mid = split(begin, end, depth, box, centroids);
-    if (mid == end) return {box, begin, end - begin};
-    return build_children(begin, mid, end, depth, box);
-}
-
-// Builds both halves (the second on another thread when it is large) under one new node.
-Child Builder::build_children(uint32_t begin, uint32_t mid, uint32_t end, uint32_t depth,
-                              Box box) {
+uint32_t Builder::build(uint32_t begin, uint32_t end, uint32_t depth) {
     uint32_t node = uint32_t(m_nodes.size());
     m_nodes.emplace_back();
+    Box centroids;
+    measure(begin, end, m_nodes[node].box, centroids);
+    uint32_t mid = split(begin, end, depth, m_nodes[node].box, centroids);
+    if (mid == end) {
+        m_nodes[node].first_or_left = begin;
+        m_nodes[node].count = end - begin;
+    } else {
+        m_nodes[node].first_or_left = begin;
+        build_children(node, mid, end, depth);
+    }
+    return node;
+}
+
+// Builds both halves of a node whose range starts at first_or_left (the second half on
+// another thread when both are large) and links them to it.
+void Builder::build_children(uint32_t node, uint32_t mid, uint32_t end, uint32_t depth) {
+    uint32_t begin = m_nodes[node].first_or_left;
     bool parallel = depth < kParallelDepth && mid - begin >= kParallelMinTriangles &&
                     end - mid >= kParallelMinTriangles && std::thread::hardware_concurrency() > 1;
-    Child left;
-    Child right;
+    uint32_t left = 0;
+    uint32_t right = 0;
     if (parallel) {
         Builder other(m_prims);
         auto task = std::async(std::launch::async, [&] { return other.build(mid, end, depth + 1); });
         left = build(begin, mid, depth + 1);
-        right = task.get();
-        append(other.m_nodes, right);
+        uint32_t other_root = task.get();
+        right = append(other.m_nodes, other_root);
     } else {
         left = build(begin, mid, depth + 1);
         right = build(mid, end, depth + 1);
     }
-    m_nodes[node] = make_node(left, right);
-    return {box, node, BVH_INTERIOR};
+    m_nodes[node].first_or_left = left;
+    m_nodes[node].right = right;
 }
 
-// Appends nodes built by another builder, renumbering their references and the child's.
-void Builder::append(std::vector<BvhNode>& nodes, Child& child) {
+// Appends nodes built by another builder, renumbering their links; returns the root's index.
+uint32_t Builder::append(const std::vector<BinaryNode>& nodes, uint32_t root) {
     uint32_t offset = uint32_t(m_nodes.size());
-    for (BvhNode node : nodes) {
-        if (node.count0 == BVH_INTERIOR) node.ref0 += offset;
-        if (node.count1 == BVH_INTERIOR) node.ref1 += offset;
+    for (BinaryNode node : nodes) {
+        if (!node.leaf()) node.first_or_left += offset, node.right += offset;
         m_nodes.push_back(node);
     }
-    if (child.count == BVH_INTERIOR) child.ref += offset;
+    return root + offset;
+}
+
+// Quantises boxes onto the grid of one 4-wide node, always rounding outwards.
+class Quantiser {
+public:
+    explicit Quantiser(const Box& bounds);
+
+    void encode(BvhNode& node) const;
+    // Child c's box as bytes c of node.lo / node.hi.
+    void set_child(BvhNode& node, uint32_t c, const Box& box) const;
+
+private:
+    float decode(int axis, uint32_t q) const { return m_origin[axis] + float(q) * m_scale[axis]; }
+    uint32_t quantise_down(int axis, float x) const;
+    uint32_t quantise_up(int axis, float x) const;
+
+    glm::vec3 m_origin;
+    glm::vec3 m_scale{0.0f};
+    uint32_t m_exponents = 0;
+};
+
+Quantiser::Quantiser(const Box& bounds) : m_origin(bounds.lo) {
+    for (int axis = 0; axis < 3; ++axis) {
+        float extent = bounds.hi[axis] - bounds.lo[axis];
+        if (!(extent > 0.0f)) continue;
+        // The smallest power of two spacing whose 255 steps reach the max corner.
+        int e = std::clamp(std::ilogb(extent / 255.0f), -126, 127);
+        m_scale[axis] = std::ldexp(1.0f, e);
+        while (decode(axis, 255) < bounds.hi[axis] && e < 127) m_scale[axis] = std::ldexp(1.0f, ++e);
+        m_exponents |= uint32_t(e + 127) << (8 * axis);
+    }
+}
+
+void Quantiser::encode(BvhNode& node) const {
+    node.origin = m_origin;
+    node.exponents = m_exponents;
+    node.lo = node.hi = glm::uvec4(0);
+}
+
+uint32_t Quantiser::quantise_down(int axis, float x) const {
+    if (m_scale[axis] == 0.0f) return 0;
+    uint32_t q = uint32_t(std::clamp(std::floor((x - m_origin[axis]) / m_scale[axis]), 0.0f, 255.0f));
+    while (q > 0 && decode(axis, q) > x) --q;
+    return q;
+}
+
+uint32_t Quantiser::quantise_up(int axis, float x) const {
+    if (m_scale[axis] == 0.0f) return 0;
+    uint32_t q = uint32_t(std::clamp(std::ceil((x - m_origin[axis]) / m_scale[axis]), 0.0f, 255.0f));
+    while (q < 255 && decode(axis, q) < x) ++q;
+    return q;
+}
+
+void Quantiser::set_child(BvhNode& node, uint32_t c, const Box& box) const {
+    for (int axis = 0; axis < 3; ++axis) {
+        node.lo[axis] |= quantise_down(axis, box.lo[axis]) << (8 * c);
+        node.hi[axis] |= quantise_up(axis, box.hi[axis]) << (8 * c);
+    }
+}
+
+Box padded(const Box& box) { return {pad_down(box.lo), pad_up(box.hi)}; }
+
+uint32_t leaf_ref(uint32_t first, uint32_t count) {
+    return shared::BVH_LEAF_BIT | count << shared::BVH_LEAF_COUNT_SHIFT | first;
+}
+
+// Collapses the binary tree into 4-wide nodes: each takes its binary node's grandchildren
+// (or a child itself where that is a leaf), so the wide tree is half as deep.
+class Collapser {
+public:
+    explicit Collapser(const std::vector<BinaryNode>& binary) : m_binary(binary) {}
+
+    // Emits the 4-wide node for binary interior node `node`; returns its index.
+    uint32_t collapse(uint32_t node);
+    // A single 4-wide node holding one leaf (or nothing, for an empty scene).
+    void single_leaf(const BinaryNode& leaf);
+    std::vector<BvhNode>& nodes() { return m_nodes; }
+
+private:
+    const std::vector<BinaryNode>& m_binary;
+    std::vector<BvhNode> m_nodes;
+};
+
+uint32_t Collapser::collapse(uint32_t node) {
+    // Up to four children: the grandchildren, or a child that is a leaf.
+    std::array<uint32_t, 4> children{};
+    uint32_t count = 0;
+    for (uint32_t child : {m_binary[node].first_or_left, m_binary[node].right}) {
+        const BinaryNode& c = m_binary[child];
+        if (c.leaf()) {
+            children[count++] = child;
+        } else {
+            children[count++] = c.first_or_left;
+            children[count++] = c.right;
+        }
+    }
+    // Quantise their padded bounds, then recurse into the interior ones.
+    uint32_t index = uint32_t(m_nodes.size());
+    m_nodes.push_back(BvhNode{});
+    Quantiser grid(padded(m_binary[node].box));
+    BvhNode wide{};
+    grid.encode(wide);
+    for (uint32_t c = 0; c < count; ++c) {
+        const BinaryNode& child = m_binary[children[c]];
+        grid.set_child(wide, c, padded(child.box));
+        wide.children[c] = child.leaf() ? leaf_ref(child.first_or_left, child.count)
+                                        : collapse(children[c]);
+    }
+    // Unused slots: empty leaves with a point box at the origin of the grid.
+    for (uint32_t c = count; c < 4; ++c) wide.children[c] = leaf_ref(0, 0);
+    m_nodes[index] = wide;
+    return index;
+}
+
+void Collapser::single_leaf(const BinaryNode& leaf) {
+    BvhNode wide{};
+    Box box = leaf.count > 0 ? padded(leaf.box) : Box{glm::vec3(0.0f), glm::vec3(0.0f)};
+    Quantiser grid(box);
+    grid.encode(wide);
+    grid.set_child(wide, 0, box);
+    wide.children = glm::uvec4(leaf_ref(0, 0));
+    wide.children[0] = leaf_ref(leaf.first_or_left, leaf.count);
+    m_nodes.push_back(wide);
 }
 
 BvhTriangle make_triangle(const std::array<glm::vec3, 3>& v) {
@@ -300,17 +413,22 @@ BvhTriangle make_triangle(const std::array<glm::vec3, 3>& v) {
 Bvh build_bvh(std::span<const glm::vec3> positions) {
     if (positions.size() % 3 != 0)
         throw std::invalid_argument("BVH: the position count is not a multiple of 3");
-    if (positions.size() / 3 >= size_t(1) << 31)
-        throw std::length_error("BVH: more than 2^31 triangles");
+    if (positions.size() / 3 > shared::BVH_LEAF_FIRST_MASK)
+        throw std::length_error("BVH: more than 2^27 triangles");
     uint32_t count = uint32_t(positions.size() / 3);
     std::vector<PrimRef> prims = make_prims(positions, count);
 
-    // Build; a root that is a leaf gets an empty sibling in node 0.
+    // The binary SAH tree, then the 4-wide one; a root that is a leaf gets a node of its own.
     Builder builder(prims);
-    Child root = builder.build(0, count, 0);
+    uint32_t root = builder.build(0, count, 0);
+    const BinaryNode& binary_root = builder.nodes()[root];
+    Collapser collapser(builder.nodes());
+    if (binary_root.leaf() || count == 0)
+        collapser.single_leaf(binary_root);
+    else
+        collapser.collapse(root);
     Bvh bvh;
-    bvh.nodes = std::move(builder.nodes());
-    if (root.count != BVH_INTERIOR) bvh.nodes.push_back(make_node(root, empty_child()));
+    bvh.nodes = std::move(collapser.nodes());
 
     // The triangles in leaf order.
     bvh.triangles.reserve(count);

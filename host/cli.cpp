@@ -113,8 +113,8 @@ void check_output(const std::string& option, const std::string& path,
 
 // Whether text is a non-empty run of decimal digits.
 bool is_index(const std::string& text) {
-    return !text.empty() && std::all_of(text.begin(), text.end(),
-                                        [](unsigned char c) { return std::isdigit(c); });
+    return !text.empty() &&
+           std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
 // Render option values as typed, before conversion and range checks.
@@ -137,8 +137,7 @@ private:
     SkeletonCommandOptions finish_skeleton() const;
     void refuse_render_options_with_subcommand() const;
 
-    CLI::App m_app{"vkskel: a headless Vulkan path tracer with skeleton-guided sampling",
-                   "vkskel"};
+    CLI::App m_app{"vkskel: a headless Vulkan path tracer with skeleton-guided sampling", "vkskel"};
     CLI::App* m_skeleton_app = nullptr;
     Options m_render;
     RenderText m_text;
@@ -188,8 +187,7 @@ void CommandLine::add_render_options() {
     a.add_flag("--validate", m_render.validate, "enable the Vulkan validation layers");
     a.add_option("--stats", m_render.stats, "write run statistics as JSON")->type_name("FILE.json");
     a.add_flag("--preview", m_render.preview, "show the image in a window while rendering");
-    a.add_option("--exposure", m_text.exposure, "PNG exposure in EV (default 0)")
-        ->type_name("EV");
+    a.add_option("--exposure", m_text.exposure, "PNG exposure in EV (default 0)")->type_name("EV");
     a.add_flag("--quiet", m_render.quiet, "no progress output");
 }
 
@@ -272,8 +270,10 @@ ParseResult CommandLine::parse(int argc, const char* const* argv) {
     // CLI11 syntax errors, help and version.
     try {
         const char* const fallback[] = {"vkskel"};
-        if (argc < 1) m_app.parse(1, fallback);
-        else m_app.parse(argc, argv);
+        if (argc < 1)
+            m_app.parse(1, fallback);
+        else
+            m_app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         int code = m_app.exit(e, out, err);
         result.exit_code = code == 0 ? 0 : kUsageExitCode;
@@ -317,6 +317,8 @@ void check_resolution(uint32_t width, uint32_t height) {
                     " pixels (got " + std::to_string(width) + "x" + std::to_string(height) + ")");
 }
 
-std::string version_string() { return std::string("vkskel ") + VKSKEL_VERSION; }
+std::string version_string() {
+    return std::string("vkskel ") + VKSKEL_VERSION;
+}
 
 }  // namespace vkskel

@@ -17,28 +17,28 @@ inline constexpr uint32_t kMaxVoxels = 1024;
 
 // Options of a render (the default command).
 struct Options {
-    std::string scene;            // --scene (required unless --list-devices)
-    std::string out;              // --out; default <scene stem>.exr in the current directory
-    uint32_t spp = 64;            // --spp; kMaxSpp when only --time is given
-    bool spp_given = false;       // --spp was on the command line
-    std::optional<double> time;   // --time SECONDS: stop at whichever of spp/time comes first
-    uint32_t width = 512;         // --width
-    uint32_t height = 0;          // --height; 0 = from the camera's aspect ratio
-    std::string camera;           // --camera INDEX|NAME; empty = the first camera
-    uint64_t seed = 0;            // --seed
-    uint32_t max_depth = 64;      // --max-depth: a hard cap only; Russian roulette ends paths
-    bool nee = true;              // off with --no-nee
-    std::string sampling = "mis"; // --sampling brdf|skeleton|mis
-    float c_skel = 0.5f;          // --c-skel: probability of the skeleton lobe
+    std::string scene;               // --scene (required unless --list-devices)
+    std::string out;                 // --out; default <scene stem>.exr in the current directory
+    uint32_t spp = 64;               // --spp; kMaxSpp when only --time is given
+    bool spp_given = false;          // --spp was on the command line
+    std::optional<double> time;      // --time SECONDS: stop at whichever of spp/time comes first
+    uint32_t width = 512;            // --width
+    uint32_t height = 0;             // --height; 0 = from the camera's aspect ratio
+    std::string camera;              // --camera INDEX|NAME; empty = the first camera
+    uint64_t seed = 0;               // --seed
+    uint32_t max_depth = 64;         // --max-depth: a hard cap only; Russian roulette ends paths
+    bool nee = true;                 // off with --no-nee
+    std::string sampling = "mis";    // --sampling brdf|skeleton|mis
+    float c_skel = 0.5f;             // --c-skel: probability of the skeleton lobe
     float skeleton_strength = 2.0f;  // --skeleton-strength
-    uint32_t voxels = 128;        // --voxels along the scene's longest axis
-    std::string device = "auto";  // --device auto|cpu|gpu|INDEX
-    bool list_devices = false;    // --list-devices
-    bool validate = false;        // --validate: Vulkan validation layers
-    std::string stats;            // --stats FILE.json; empty = none
-    bool preview = false;         // --preview
-    float exposure = 0.0f;        // --exposure EV (PNG only)
-    bool quiet = false;           // --quiet
+    uint32_t voxels = 128;           // --voxels along the scene's longest axis
+    std::string device = "auto";     // --device auto|cpu|gpu|INDEX
+    bool list_devices = false;       // --list-devices
+    bool validate = false;           // --validate: Vulkan validation layers
+    std::string stats;               // --stats FILE.json; empty = none
+    bool preview = false;            // --preview
+    float exposure = 0.0f;           // --exposure EV (PNG only)
+    bool quiet = false;              // --quiet
 };
 
 // Options of `vkskel skeleton`; strings are empty when not given.
@@ -54,9 +54,9 @@ struct SkeletonCommandOptions {
 struct ParseResult {
     enum class Kind { render, skeleton, exit };
     Kind kind = Kind::exit;
-    Options render;                    // kind == render
-    SkeletonCommandOptions skeleton;   // kind == skeleton
-    int exit_code = 0;                 // kind == exit
+    Options render;                   // kind == render
+    SkeletonCommandOptions skeleton;  // kind == skeleton
+    int exit_code = 0;                // kind == exit
     // kind == exit: the text to print as it is (it ends in a newline): help or version for
     // stdout when exit_code is 0, otherwise one line "vkskel: ..." for stderr.
     std::string message;

@@ -10,14 +10,15 @@ namespace vkskel {
 struct Image {
     uint32_t width = 0;
     uint32_t height = 0;
-    std::vector<float> rgb;     // 3 per pixel, rows top to bottom
-    std::vector<float> albedo;  // 3 per pixel, or empty when absent
-    std::vector<float> normal;  // 3 per pixel (X, Y, Z), or empty when absent
-    std::vector<float> depth;   // 1 per pixel, or empty when absent
+    std::vector<float> rgb;       // 3 per pixel, rows top to bottom
+    std::vector<float> albedo;    // 3 per pixel, or empty when absent
+    std::vector<float> normal;    // 3 per pixel (X, Y, Z), or empty when absent
+    std::vector<float> depth;     // 1 per pixel, or empty when absent
+    std::vector<float> variance;  // 3 per pixel: the variance of each pixel's mean, or empty
 };
 
 struct ImageMetadata {
-    uint32_t spp = 0;       // the samples per pixel the image really has
+    uint32_t spp = 0;  // the samples per pixel the image really has
     uint64_t seed = 0;
     std::string version;
     std::string scene;

@@ -25,11 +25,12 @@ struct Layer {
     std::array<const char*, 3> channels;
 };
 
-constexpr std::array<Layer, 4> kLayers = {{
+constexpr std::array<Layer, 5> kLayers = {{
     {&Image::rgb, 3, {"R", "G", "B"}},
     {&Image::albedo, 3, {"albedo.R", "albedo.G", "albedo.B"}},
     {&Image::normal, 3, {"normal.X", "normal.Y", "normal.Z"}},
     {&Image::depth, 1, {"depth.Z", nullptr, nullptr}},
+    {&Image::variance, 3, {"variance.R", "variance.G", "variance.B"}},
 }};
 
 // A pixel count beyond which read_exr refuses a file instead of allocating for it.
@@ -80,8 +81,8 @@ void add_slices(Imf::FrameBuffer& frame, const Layer& layer, const float* data,
     size_t x_stride = sizeof(float) * layer.components;
     size_t y_stride = x_stride * size_t(window.max.x - window.min.x + 1);
     for (int c = 0; c < layer.components; ++c)
-        frame.insert(layer.channels[c], Imf::Slice::Make(Imf::FLOAT, data + c, window, x_stride,
-                                                         y_stride));
+        frame.insert(layer.channels[c],
+                     Imf::Slice::Make(Imf::FLOAT, data + c, window, x_stride, y_stride));
 }
 
 // The vkskel.* attributes of a header, where present.

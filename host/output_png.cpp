@@ -59,8 +59,8 @@ void write_png(const std::string& path, const Image& image, float exposure_ev) {
         static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
     };
     int stride = int(image.width) * 3;
-    if (!stbi_write_png_to_func(append, &png, int(image.width), int(image.height), 3,
-                                bytes.data(), stride))
+    if (!stbi_write_png_to_func(append, &png, int(image.width), int(image.height), 3, bytes.data(),
+                                stride))
         throw Error("cannot write '" + path + "': PNG encoding failed");
     write_text_atomically(path, png);
 }

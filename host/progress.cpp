@@ -27,7 +27,9 @@ double monotonic_seconds() {
     return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+bool stderr_is_terminal() {
+    return ::isatty(STDERR_FILENO) == 1;
+}
 
 std::string format_duration(double seconds) {
     if (!std::isfinite(seconds) || seconds < 0) return "--";
@@ -49,7 +51,7 @@ Progress::Progress(std::ostream& out, bool is_terminal, const ProgressSettings& 
 }
 
 void Progress::update(uint64_t samples_done, uint64_t rays_done) {
-    if (m_settings.quiet || m_finished) return;
+    if (m_finished) return;
     double now = m_clock();
     double elapsed = now - m_start;
     // On a terminal: redraw the bar in place, at most every redraw_interval.
@@ -61,8 +63,7 @@ void Progress::update(uint64_t samples_done, uint64_t rays_done) {
     } else {
         // Otherwise: one plain line every line_interval.
         if (now - m_last_print < m_settings.line_interval) return;
-        m_out << "vkskel: " << status_text(samples_done, rays_done, elapsed) << '\n'
-              << std::flush;
+        m_out << "vkskel: " << status_text(samples_done, rays_done, elapsed) << '\n' << std::flush;
     }
     m_printed = true;
     m_last_print = now;
@@ -75,13 +76,12 @@ void Progress::finish(uint64_t samples_done, uint64_t rays_done) {
     double mrays = elapsed > 0 ? double(rays_done) / elapsed * 1e-6 : 0.0;
     // Clear the bar, then one summary line.
     if (m_is_terminal && m_printed) m_out << "\r\x1b[K";
-    m_out << "vkskel: " << spp_text(samples_done) << " spp in " << format_duration(elapsed)
-          << ", " << format("%.1f", mrays) << " Mrays/s\n"
+    m_out << "vkskel: " << spp_text(samples_done) << " spp in " << format_duration(elapsed) << ", "
+          << format("%.1f", mrays) << " Mrays/s\n"
           << std::flush;
 }
 
-std::string Progress::status_text(uint64_t samples_done, uint64_t rays_done,
-                                  double elapsed) const {
+std::string Progress::status_text(uint64_t samples_done, uint64_t rays_done, double elapsed) const {
     double mrays = elapsed > 0 ? double(rays_done) / elapsed * 1e-6 : 0.0;
     double fraction = fraction_done(samples_done, elapsed);
     double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : -1.0;
@@ -105,14 +105,14 @@ double Progress::fraction_done(uint64_t samples_done, double elapsed) const {
     double fraction = 0.0;
     if (m_settings.spp > 0)
         fraction = double(samples_done) / (double(m_settings.pixels) * m_settings.spp);
-    if (m_settings.time_limit > 0)
-        fraction = std::max(fraction, elapsed / m_settings.time_limit);
+    if (m_settings.time_limit > 0) fraction = std::max(fraction, elapsed / m_settings.time_limit);
     return std::clamp(fraction, 0.0, 1.0);
 }
 
 std::string Progress::spp_text(uint64_t samples_done) const {
     // Whole passes print as integers, partial ones with one decimal.
-    if (samples_done % m_settings.pixels == 0) return std::to_string(samples_done / m_settings.pixels);
+    if (samples_done % m_settings.pixels == 0)
+        return std::to_string(samples_done / m_settings.pixels);
     return format("%.1f", double(samples_done) / double(m_settings.pixels));
 }
 

@@ -10,11 +10,11 @@
 namespace vkskel {
 
 struct ProgressSettings {
-    uint64_t pixels = 1;         // pixel samples per sample pass (width × height)
-    uint32_t spp = 0;            // target samples per pixel; 0 = none (a --time-only run)
-    double time_limit = 0;       // seconds (--time); 0 = none
-    bool quiet = false;          // --quiet: print nothing at all
-    double line_interval = 5;    // seconds between plain lines (not a terminal)
+    uint64_t pixels = 1;           // pixel samples per sample pass (width × height)
+    uint32_t spp = 0;              // target samples per pixel; 0 = none (a --time-only run)
+    double time_limit = 0;         // seconds (--time); 0 = none
+    bool quiet = false;            // --quiet: print nothing at all
+    double line_interval = 5;      // seconds between plain lines (not a terminal)
     double redraw_interval = 0.1;  // seconds between bar redraws (a terminal)
 };
 

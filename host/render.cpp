@@ -43,7 +43,8 @@ void resolve_resolution(const Options& options, const Camera& camera, RenderSett
 
 RenderSettings make_settings(const Options& options, const Scene& scene) {
     RenderSettings settings;
-    settings.camera = options.camera.empty() ? default_camera(scene) : choose_camera(scene, options.camera);
+    if (!options.camera.empty()) settings.camera = choose_camera(scene, options.camera);
+    else settings.camera = scene.cameras.empty() ? default_camera(scene) : scene.cameras.front();
     resolve_resolution(options, settings.camera, settings);
     settings.seed = uint32_t(options.seed ^ (options.seed >> 32));
     settings.max_depth = options.max_depth;

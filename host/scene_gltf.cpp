@@ -17,6 +17,7 @@
 #include <set>
 
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <tiny_gltf.h>
@@ -62,11 +63,23 @@ private:
     std::string m_path;
 };
 
-// tinygltf's messages can span lines and end in newlines: join them into one line.
+// Cuts the payload out of "data:...;base64,PAYLOAD" (tinygltf quotes whole URIs in errors).
+std::string without_payloads(std::string text) {
+    for (size_t at = text.find(";base64,"); at != std::string::npos;
+         at = text.find(";base64,", at + 1)) {
+        const size_t begin = at + 8;
+        const size_t end = text.find_first_of(" '\"\n", begin);
+        text.replace(begin, (end == std::string::npos ? text.size() : end) - begin, "...");
+    }
+    return text;
+}
+
+// tinygltf's messages can span lines and end in newlines: join them into one short line.
 std::string one_line(const std::string& text) {
+    constexpr size_t kMaxLength = 400;
     std::string out;
     bool pending = false;
-    for (char c : text) {
+    for (char c : without_payloads(text)) {
         if (c == '\n' || c == '\r') {
             pending = !out.empty();
             continue;
@@ -77,6 +90,7 @@ std::string one_line(const std::string& text) {
     }
     while (!out.empty() && (out.back() == ' ' || out.back() == '.' || out.back() == ';'))
         out.pop_back();
+    if (out.size() > kMaxLength) out = out.substr(0, kMaxLength) + "...";
     return out.empty() ? std::string("unknown error") : out;
 }
 
@@ -128,9 +142,12 @@ void check_json_depth(const unsigned char* text, size_t size) {
     for (size_t i = 0; i < size; ++i) {
         const char c = char(text[i]);
         if (in_string) {
-            escaped = !escaped && c == '\\';
-            if (c == '"' && !escaped) in_string = false;
-            if (c != '\\') escaped = false;
+            if (escaped)
+                escaped = false;
+            else if (c == '\\')
+                escaped = true;
+            else if (c == '"')
+                in_string = false;
         } else if (c == '"') {
             in_string = true;
         } else if (c == '[' || c == '{') {
@@ -227,7 +244,10 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
         glb ? loader.LoadBinaryFromMemory(&model, &err, &warnings, bytes.data(), size, base)
             : loader.LoadASCIIFromString(&model, &err, &warnings,
                                          reinterpret_cast<const char*>(bytes.data()), size, base);
-    if (!ok) throw Error(one_line(err));
+    if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
+        throw Error("a buffer's data: URI does not decode to its byteLength (" + one_line(err) + ")");
+    // tinygltf also reports problems it works around (a malformed factor ignored): refuse those.
+    if (!ok || !err.empty()) throw Error(one_line(err));
     if (!warnings.empty()) warn(one_line(warnings));
     if (model.asset.version.rfind("2.", 0) != 0)
         throw Error("unsupported glTF version '" + model.asset.version + "'");
@@ -771,8 +791,9 @@ int node_light(const tinygltf::Model& model, size_t index) {
     const tinygltf::Node& node = model.nodes[index];
     const auto found = node.extensions.find("KHR_lights_punctual");
     if (found == node.extensions.end()) return -1;
-    const tinygltf::Value& light = found->second.Get("light");
-    if (!found->second.IsObject() || !light.IsInt() || light.GetNumberAsInt() < 0 ||
+    static const tinygltf::Value none;
+    const tinygltf::Value& light = found->second.IsObject() ? found->second.Get("light") : none;
+    if (!light.IsInt() || light.GetNumberAsInt() < 0 ||
         size_t(light.GetNumberAsInt()) >= model.lights.size())
         throw Error("node " + std::to_string(index) + " refers to a light that does not exist");
     return light.GetNumberAsInt();
@@ -810,8 +831,14 @@ void validate_model(const tinygltf::Model& model, const Warner& warn) {
     for (size_t i = 0; i < model.nodes.size(); ++i) node_light(model, i);
 }
 
+// The decoded meshes (by glTF index) and the most triangles the soup can get from them.
+struct DecodedMeshes {
+    std::vector<std::vector<Primitive>> meshes;
+    size_t triangles = 0;
+};
+
 // Decodes the meshes the instances use, once each, and sizes the soup before filling it.
-std::vector<std::vector<Primitive>> decode_used_meshes(const tinygltf::Model& model,
+DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
                                                        const std::vector<Instance>& instances,
                                                        uint32_t default_material,
                                                        SkipCounts& skipped, MemoryBudget& budget) {
@@ -828,7 +855,7 @@ std::vector<std::vector<Primitive>> decode_used_meshes(const tinygltf::Model& mo
     }
     budget.take(triangles, kBytesPerTriangle, "the scene's " + std::to_string(triangles) +
                                                   " triangles");
-    return meshes;
+    return {std::move(meshes), size_t(triangles)};
 }
 
 // Builds the scene from a validated model.
@@ -841,7 +868,12 @@ Scene assemble(const tinygltf::Model& model, const std::string& path, const Warn
     const uint32_t default_material = uint32_t(scene.materials.size());
     const std::vector<Instance> all = instances(model, scene_roots(model, node_parents(model)));
     SkipCounts skipped;
-    const auto meshes = decode_used_meshes(model, all, default_material, skipped, budget);
+    const auto [meshes, triangles] =
+        decode_used_meshes(model, all, default_material, skipped, budget);
+    scene.positions.reserve(3 * triangles);
+    scene.normals.reserve(3 * triangles);
+    scene.uvs.reserve(3 * triangles);
+    scene.material_ids.reserve(triangles);
     size_t orthographic = 0;
     for (const Instance& instance : all) {
         const tinygltf::Node& node = model.nodes[instance.node];

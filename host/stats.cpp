@@ -55,7 +55,8 @@ std::string to_json(const RunStats& stats) {
     put(json, "sampling", stats.sampling);
     Json seconds = seconds_json(stats.seconds);
     if (!seconds.empty()) json["seconds"] = std::move(seconds);
-    if (stats.rays) json["rays"] = {{"extension", stats.rays->extension}, {"shadow", stats.rays->shadow}};
+    if (stats.rays)
+        json["rays"] = {{"extension", stats.rays->extension}, {"shadow", stats.rays->shadow}};
     put(json, "mrays_per_second", stats.mrays_per_second);
     if (stats.skeleton) json["skeleton"] = skeleton_json(*stats.skeleton);
     // Invalid UTF-8 (a scene path, a device name) is replaced rather than thrown on.

@@ -25,8 +25,8 @@ struct RayCounts {
 };
 
 struct SkeletonStats {
-    std::array<uint32_t, 3> grid{};     // voxels along x, y, z
-    std::array<double, 3> origin{};     // world position of voxel (0, 0, 0)'s corner
+    std::array<uint32_t, 3> grid{};  // voxels along x, y, z
+    std::array<double, 3> origin{};  // world position of voxel (0, 0, 0)'s corner
     double voxel_size = 0;
     uint64_t void_voxels = 0;
     uint64_t nodes = 0;
@@ -38,7 +38,7 @@ struct SkeletonStats {
 struct RunStats {
     std::string version;  // omitted when empty
     std::optional<DeviceStats> device;
-    std::string scene;    // omitted when empty
+    std::string scene;  // omitted when empty
     std::optional<uint32_t> width, height, spp;
     std::optional<uint64_t> seed;
     std::optional<std::string> sampling;

@@ -10,8 +10,9 @@ unit length that agree with the counter-clockwise winding; then, with a small BV
 the camera's -Z ray hits a front face, camera rays see only front faces and never the emitter,
 closed rooms (1000 random rays from the camera and from beside the light all hit), and for the
 indirectly lit scenes the camera-to-light segment is blocked and named regions get no direct
-light. --preview also path-traces a small Lambert-only image per scene (PNG, exposure 0, sRGB)
-and reports how much of its radiance arrived after one bounce and after two or more.
+light. --preview DIR also path-traces a small Lambert-only image per scene (NAME.png, exposure
+0, sRGB; metals and coats are shaded as their base colour), reports how much of its radiance
+arrived after zero, one and two or more bounces, and writes NAME-framing.png (headlight shading).
 """
 
 import base64
@@ -33,7 +34,8 @@ EXPECT = {
     "door.gltf": {"closed": True, "hidden_light": True,
                   "dark": ("near room (z > 0)", lambda p: p[2] > 0.0)},
     "corridor.gltf": {"closed": True, "hidden_light": True,
-                      "dark": ("first leg (z > -4)", lambda p: p[2] > -4.0)},
+                      "dark": ("first leg, first bend and half the second leg (x < 3)",
+                               lambda p: p[0] < 3.0)},
     "glossy.gltf": {"closed": True, "hidden_light": False, "dark": None},
 }
 
@@ -486,10 +488,19 @@ def check_file(path, expect, report):
     if expect["closed"]:
         inner = add(centroid, mul(light_normal, 0.05))
         for name, origin in (("camera", cam["eye"]), ("light", inner)):
-            escaped = sum(bvh.intersect(origin, random_direction(rng)) is None
-                          for _ in range(1000))
+            escaped = into_wall = 0
+            for _ in range(1000):
+                d = random_direction(rng)
+                h = bvh.intersect(origin, d)
+                if h is None:
+                    escaped += 1
+                elif dot(tris[h[1]][3], d) >= 0:
+                    into_wall += 1  # a back face: the ray slipped into a wall through a crack
             require(escaped == 0, "%d of 1000 rays from the %s escape" % (escaped, name))
-        report("  ok: closed: 0 of 1000 random rays escape, from the camera and from the light")
+            require(into_wall == 0, "%d of 1000 rays from the %s hit back faces" % (into_wall,
+                                                                                   name))
+        report("  ok: closed: of 1000 random rays from the camera and from the light, none "
+               "escapes and none hits a back face")
 
     def directly_lit(p, normal, tries):
         origin = add(p, mul(normal, 1e-4))
@@ -554,12 +565,33 @@ def preview(path, scene, size, spp, out_dir, report):
             image.append(pixel)
     name = os.path.splitext(os.path.basename(path))[0]
     write_png(os.path.join(out_dir, name + ".png"), image, size)
+    write_png(os.path.join(out_dir, name + "-framing.png"), framing(bvh, tris, cam, 4 * size),
+              4 * size)
     total = sum(by_bounce) or 1.0
     mean = [sum(p[a] for p in image) / len(image) for a in range(3)]
     report("  preview %s.png (%dx%d, %d spp): mean radiance %s; radiance share by bounces: "
            "0: %.3f, 1: %.3f, 2+: %.3f" % (name, size, size, spp, fmt3(mean),
                                            by_bounce[0] / total, by_bounce[1] / total,
                                            sum(by_bounce[2:]) / total))
+
+
+def framing(bvh, tris, cam, size):
+    """Headlight shading (base colour by the cosine to the eye), emitters white, misses blue."""
+    image = []
+    for j in range(size):
+        for i in range(size):
+            o, d = camera_ray(cam, (2 * i + 1) / size - 1, 1 - (2 * j + 1) / size)
+            h = bvh.intersect(o, d)
+            if h is None:
+                image.append((0.0, 0.0, 0.5))
+                continue
+            t = tris[h[1]]
+            if t[4] is not None:
+                image.append((1.0, 1.0, 1.0))
+                continue
+            shade = 0.15 + 0.85 * abs(dot(t[3], d))
+            image.append(tuple(0.6 * c * shade for c in t[6]))
+    return image
 
 
 def trace(bvh, tris, albedo, light_tris, areas, total_area, o, d, rng):

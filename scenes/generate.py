@@ -470,7 +470,7 @@ def cornell_box(path):
 
 # Door scene: near room z in [0, 4] (camera), dividing wall z in [-0.2, 0], far room beyond.
 DOOR_X0, DOOR_X1, DOOR_H = 1.6, 2.5, 2.1
-DOOR_ANGLE = math.radians(22.0)
+DOOR_ANGLE = math.radians(25.0)
 ROOM_H = 2.5
 
 
@@ -503,15 +503,15 @@ def door_scene(path):
     x0, x1, y0, y1 = 2.9, 3.7, 1.7, 2.2
     light.quad((x0, y0, -WALL - LIGHT_GAP), (0.0, y1 - y0, 0.0), (x1 - x0, 0.0, 0.0))
     w.mesh("light", [(emitter("light", DOOR_RADIANCE), light)])
-    w.camera("Camera", (3.5, 1.6, 3.7), (2.2, 0.9, 0.0), 1.0)
+    w.camera("Camera", (3.7, 1.5, 2.7), (2.0, 0.9, 0.0), 1.1)
     return w.write(path)
 
 
-DOOR_RADIANCE = (200.0, 180.0, 150.0)
+DOOR_RADIANCE = (800.0, 720.0, 600.0)
 
 # Corridor: a Z of three legs, 1.2 m wide and 2.5 m high.
 CORRIDOR_W, CORRIDOR_H = 1.2, 2.5
-CORRIDOR_RADIANCE = (400.0, 380.0, 340.0)
+CORRIDOR_RADIANCE = (2000.0, 1900.0, 1700.0)
 
 
 def corridor_scene(path):
@@ -524,7 +524,7 @@ def corridor_scene(path):
     light = Geometry()
     ceiling_light(light, 4.2, 5.0, -8.8, -8.0, CORRIDOR_H - LIGHT_GAP)
     w.mesh("light", [(emitter("light", CORRIDOR_RADIANCE), light)])
-    w.camera("Camera", (0.6, 1.6, -0.3), (0.6, 1.2, -5.2), 1.0)
+    w.camera("Camera", (0.35, 1.6, -0.3), (0.85, 1.2, -5.2), 1.0)
     return w.write(path)
 
 
@@ -534,25 +534,36 @@ GLOSSY_RADIANCE = (12.0, 12.0, 12.0)
 def glossy_scene(path):
     w = GltfWriter()
     room = ((-3.0, 0.0, -3.0), (3.0, 3.0, 3.0))
-    add_shell(w, "room", [room], lambert("wall", (0.7, 0.7, 0.7)),
-              lambert("floor", (0.35, 0.35, 0.38)), lambert("ceiling", CEILING))
+    # Tinted side walls (warm on -X, cool on +X) give the reflections something to show.
+    materials = {m["name"]: m for m in (
+        lambert("wall", (0.7, 0.7, 0.7)), lambert("wall_warm", (0.7, 0.45, 0.3)),
+        lambert("wall_cool", (0.3, 0.45, 0.7)), lambert("floor", (0.35, 0.35, 0.38)),
+        lambert("ceiling", CEILING))}
+
+    def material_of(center, normal, inner):
+        if inner and abs(normal[0]) > 0.5:
+            return "wall_warm" if normal[0] > 0 else "wall_cool"
+        return shell_materials("wall", "floor", "ceiling")(center, normal, inner)
+
+    parts = room_shell([room], WALL, material_of)
+    w.mesh("room", [(materials[n], parts[n]) for n in sorted(parts)])
     sphere = uv_sphere(48, 24)
-    radius = 0.35
+    radius = 0.32
     spheres = [
-        (metal("silver_r0.05", (0.972, 0.960, 0.915), 0.05), (-1.0, -0.9)),
-        (metal("gold_r0.2", (1.0, 0.766, 0.336), 0.2), (0.0, -0.9)),
-        (metal("copper_r0.5", (0.955, 0.638, 0.538), 0.5), (1.0, -0.9)),
-        (plastic("red_plastic_r0.05", (0.7, 0.08, 0.06), 0.05), (-1.0, 0.1)),
-        (plastic("white_plastic_r0.2", (0.8, 0.8, 0.8), 0.2), (0.0, 0.1)),
-        (plastic("blue_plastic_r0.5", (0.08, 0.15, 0.6), 0.5), (1.0, 0.1)),
+        (metal("silver_r0.05", (0.972, 0.960, 0.915), 0.05), (-1.0, -1.5)),
+        (metal("gold_r0.2", (1.0, 0.766, 0.336), 0.2), (0.0, -1.5)),
+        (metal("copper_r0.5", (0.955, 0.638, 0.538), 0.5), (1.0, -1.5)),
+        (plastic("red_plastic_r0.05", (0.7, 0.08, 0.06), 0.05), (-1.0, -0.3)),
+        (plastic("white_plastic_r0.2", (0.8, 0.8, 0.8), 0.2), (0.0, -0.3)),
+        (plastic("blue_plastic_r0.5", (0.08, 0.15, 0.6), 0.5), (1.0, -0.3)),
     ]
     for material, (x, z) in spheres:
         w.mesh("sphere_" + material["name"], [(material, sphere)], translation=(x, radius, z),
                scale_=(radius, radius, radius))
     light = Geometry()
-    ceiling_light(light, -0.6, 0.6, -1.0, 0.2, 3.0 - LIGHT_GAP)
+    ceiling_light(light, -0.6, 0.6, -1.5, -0.3, 3.0 - LIGHT_GAP)
     w.mesh("light", [(emitter("light", GLOSSY_RADIANCE), light)])
-    w.camera("Camera", (0.0, 1.3, 3.0), (0.0, 0.35, -0.4), 0.6)
+    w.camera("Camera", (0.0, 1.9, 2.7), (0.0, 0.25, -0.9), 0.75)
     return w.write(path)
 
 

@@ -51,6 +51,10 @@ public:
     static CellGrid from_void(glm::ivec3 voxel_dims, const std::vector<uint8_t>& void_mask,
                               WorkerPool& pool);
 
+    CellGrid(CellGrid&&) = default;
+    CellGrid& operator=(CellGrid&&) = default;
+    CellGrid clone() const;
+
     glm::ivec3 voxel_dims() const { return m_voxel_dims; }
     glm::ivec3 khalimsky_dims() const { return 2 * m_voxel_dims + 1; }
     glm::ivec3 padded_dims() const { return 2 * m_voxel_dims + 3; }
@@ -76,7 +80,7 @@ public:
 
     // Number of present proper cofaces of cell i; *unique gets the table slot of the last one.
     int present_cofaces(uint32_t i, int* unique) const {
-        const CellNeighbours& n = neighbours(m_state[i]);
+        const CellNeighbours& n = neighbours(load(i));
         int count = 0;
         for (int s = 0; s < n.coface_count; ++s) {
             if (load(static_cast<uint32_t>(i + n.cofaces[s])) & cell::present) ++count, *unique = s;

@@ -12,8 +12,9 @@ namespace vkskel::skeleton {
 
 namespace {
 
-// Relative slack on box sizes so that rounding never opens a gap at an exact touch.
-constexpr double k_box_slack = 1e-7;
+// Slack on box sizes (in voxels) so that rounding never opens a gap at an exact touch: a
+// plane on a voxel boundary marks the voxels on both sides.
+constexpr double k_box_slack = 1e-5;
 
 // Whether the projections of the triangle onto an axis miss [-r, r].
 bool separated(glm::dvec3 axis, glm::dvec3 half, glm::dvec3 v0, glm::dvec3 v1, glm::dvec3 v2) {
@@ -47,7 +48,7 @@ private:
     void visit(glm::ivec3 first, glm::ivec3 last) {
         // Test the union box of the range; stop when the triangle misses it.
         const glm::dvec3 lo(first), hi(glm::dvec3(last) + 1.0);
-        const glm::dvec3 half = 0.5 * (hi - lo) * (1.0 + k_box_slack) + k_box_slack;
+        const glm::dvec3 half = 0.5 * (hi - lo) + k_box_slack;
         if (!triangle_box_overlap(0.5 * (lo + hi), half, m_a, m_b, m_c)) return;
         if (first == last) {
             std::atomic_ref<uint8_t>(m_solid[m_grid.index(first)]).store(1, std::memory_order_relaxed);

@@ -1,13 +1,16 @@
 // The BVH as both the host and the kernels see it: the flattened layout (std430), its binding
 // numbers, and the traversal, written once in the common subset of GLSL and C++ (prelude.h).
 //
-// Layout. A binary BVH stored as child pairs: each BvhNode holds the bounds and references of
-// the two children of one interior node, so one 64-byte load tests two boxes. Node 0 holds the
-// root's children (a tree that is a single leaf gets an empty second child). A child is either
-//   - interior: count == BVH_INTERIOR, ref = index of the BvhNode that holds its own children;
-//   - a leaf:   count = number of triangles (0 for an empty slot), ref = first triangle.
-// Leaves own contiguous runs of BvhTriangle. Child bounds are padded outwards by a few ulps
-// (see bvh.cpp) so that rays lying in a box face still enter the box.
+// Layout. A 4-wide BVH with quantised child bounds (one 64-byte node tests four boxes; on
+// lavapipe every 32-bit load costs a gather, so fewer words per box is what counts). Node 0 is
+// the root. A node stores, for each of its (up to) four children c:
+//   - its bounds, quantised to 8 bits per plane on a grid of the node: the min corner is
+//     origin + q * 2^e per axis, q = byte c of lo.x / lo.y / lo.z (max corner: hi), and the
+//     exponent fields e + 127 are the bytes 0..2 of `exponents`. Quantisation rounds outwards
+//     from bounds already padded by a few ulps (bvh.cpp), so rays lying in a face still enter;
+//   - its reference, children[c]: a node index for an interior child; for a leaf, BVH_LEAF_BIT
+//     | count << BVH_LEAF_COUNT_SHIFT | first triangle (count 0 marks an unused slot).
+// Leaves own contiguous runs of BvhTriangle.
 //
 // Buffer access. The traversal reads nodes and triangles through BVH_NODE(i) / BVH_TRIANGLE(i)
 // and takes the BVH as its first parameter through BVH_PARAM, passed on with BVH_ARG:
@@ -36,26 +39,27 @@ const uint BVH_TRACE_BINDING_RAYS = 2u;
 const uint BVH_TRACE_BINDING_HITS = 3u;
 const uint BVH_TRACE_WORKGROUP_SIZE = 64u;
 
-// The builder keeps the tree at most this many child pairs deep, so the stack never overflows.
-const uint BVH_STACK_SIZE = 32u;
-// BvhNode count value of an interior child.
-const uint BVH_INTERIOR = 0xffffffffu;
+// The traversal stack: at most three entries per level, and the builder keeps the tree at
+// most BVH_STACK_SIZE / 3 nodes deep, so it never overflows.
+const uint BVH_STACK_SIZE = 64u;
+const uint BVH_WIDTH = 4u;
+// Child references: leaves have the top bit set, a 4-bit triangle count, a 27-bit first index.
+const uint BVH_LEAF_BIT = 0x80000000u;
+const uint BVH_LEAF_COUNT_SHIFT = 27u;
+const uint BVH_LEAF_FIRST_MASK = 0x07ffffffu;
 // Direction components smaller than this are replaced by it (keeping the sign) for the slab
 // test, so that 1/d stays finite and no 0 * inf appears.
 const float BVH_MIN_DIRECTION = 1e-37f;
 // Ize's conservative slab test: the far distance is scaled by 1 + 2 gamma(3).
 const float BVH_SLAB_SLACK = 1.0000004f;
 
-// The two children of one interior node.
+// Four children: quantised bounds and references.
 struct BvhNode {
-    vec3 lo0;      // child 0 bounds min
-    uint ref0;     // child 0: BvhNode index (interior) or first triangle (leaf)
-    vec3 hi0;      // child 0 bounds max
-    uint count0;   // child 0: triangle count, or BVH_INTERIOR
-    vec3 lo1;
-    uint ref1;
-    vec3 hi1;
-    uint count1;
+    vec3 origin;     // the quantisation grid's origin (the children's min corner)
+    uint exponents;  // bytes 0..2: float exponent fields of the x, y, z grid spacing
+    uvec4 lo;        // xyz: byte c = child c's min corner on the grid; w unused
+    uvec4 hi;        // xyz: byte c = child c's max corner on the grid; w unused
+    uvec4 children;  // references, see above
 };
 
 // One triangle in BVH order, world space.
@@ -172,6 +176,31 @@ SHARED_INLINE bool bvh_box_hit(vec3 lo, vec3 hi, BvhRayState r, float tmax, OUT(
     return t_enter <= min(t_exit, tmax);
 }
 
+// The grid spacing of a node's quantised bounds, per axis.
+SHARED_INLINE vec3 bvh_node_scale(uint exponents) {
+    return vec3(uintBitsToFloat((exponents & 0xffu) << 23),
+                uintBitsToFloat(((exponents >> 8) & 0xffu) << 23),
+                uintBitsToFloat(((exponents >> 16) & 0xffu) << 23));
+}
+
+// Child c's bounds, decoded from the node's grid (scale = bvh_node_scale(node.exponents)).
+SHARED_INLINE void bvh_child_bounds(BvhNode node, vec3 scale, uint c, OUT(vec3) lo, OUT(vec3) hi) {
+    uint shift = 8u * c;
+    lo = node.origin + vec3((uvec3(node.lo) >> shift) & 0xffu) * scale;
+    hi = node.origin + vec3((uvec3(node.hi) >> shift) & 0xffu) * scale;
+}
+
+// Slab test against child c's bounds.
+SHARED_INLINE bool bvh_child_hit(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax,
+                                 OUT(float) entry) {
+    vec3 lo;
+    vec3 hi;
+    bvh_child_bounds(node, scale, c, lo, hi);
+    return bvh_box_hit(lo, hi, r, tmax, entry);
+}
+
+SHARED_INLINE bool bvh_is_leaf(uint ref) { return (ref & BVH_LEAF_BIT) != 0u; }
+
 // Watertight ray-triangle test; on a hit in (r.tmin, tmax) sets t and the barycentrics.
 SHARED_INLINE bool bvh_triangle_hit(BvhTriangle tri, BvhRayState r, float tmax, OUT(float) t,
                                     OUT(vec2) barycentrics) {
@@ -192,12 +221,13 @@ SHARED_INLINE bool bvh_triangle_hit(BvhTriangle tri, BvhRayState r, float tmax, 
     if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return false;
     float det = u + v + w;
     if (det == 0.0f) return false;
-    // Scaled distance; written so that a NaN anywhere rejects the hit.
-    float inv_det = 1.0f / det;
-    float t_hit = (u * a[r.kz] + v * b[r.kz] + w * c[r.kz]) * r.shear.z * inv_det;
+    // The distance from the normalised barycentrics (no overflow for far-away triangles);
+    // written so that a NaN anywhere rejects the hit.
+    vec3 weights = vec3(u, v, w) * (1.0f / det);
+    float t_hit = dot(weights, vec3(a[r.kz], b[r.kz], c[r.kz])) * r.shear.z;
     if (!(t_hit > r.tmin && t_hit < tmax)) return false;
     t = t_hit;
-    barycentrics = vec2(v * inv_det, w * inv_det);
+    barycentrics = vec2(weights.y, weights.z);
     return true;
 }
 
@@ -219,7 +249,34 @@ SHARED_INLINE bool bvh_leaf_hit(BVH_PARAM uint first, uint count, BvhRayState r,
     return found;
 }
 
-// Stack-based traversal, nearer child first; hit.t shrinks as hits are found.
+// Puts the child with the smaller entry distance first.
+SHARED_INLINE void bvh_order(INOUT(float) entry_a, INOUT(uint) ref_a, INOUT(float) entry_b,
+                             INOUT(uint) ref_b) {
+    if (entry_b < entry_a) {
+        float entry = entry_a;
+        uint ref = ref_a;
+        entry_a = entry_b;
+        ref_a = ref_b;
+        entry_b = entry;
+        ref_b = ref;
+    }
+}
+
+// Tests child c of a node: a leaf is intersected at once (returns FLOAT_MAX), an interior child
+// returns its entry distance, a missed one FLOAT_MAX. done is set when any_hit found a hit.
+SHARED_INLINE float bvh_visit_child(BVH_PARAM BvhNode node, vec3 scale, uint c, BvhRayState r,
+                                    bool any_hit, INOUT(BvhHit) hit, INOUT(bool) done) {
+    float entry;
+    if (!bvh_child_hit(node, scale, c, r, hit.t, entry)) return FLOAT_MAX;
+    uint ref = node.children[c];
+    if (!bvh_is_leaf(ref)) return entry;
+    uint count = (ref >> BVH_LEAF_COUNT_SHIFT) & 0xfu;
+    if (bvh_leaf_hit(BVH_ARG ref & BVH_LEAF_FIRST_MASK, count, r, any_hit, hit) && any_hit)
+        done = true;
+    return FLOAT_MAX;
+}
+
+// Stack-based traversal, nearer children first; hit.t shrinks as hits are found.
 SHARED_INLINE bool bvh_traverse(BVH_PARAM BvhRay ray, bool any_hit, OUT(BvhHit) hit) {
     BvhRayState r = bvh_ray_state(ray);
     hit.t = ray.tmax;
@@ -229,34 +286,43 @@ SHARED_INLINE bool bvh_traverse(BVH_PARAM BvhRay ray, bool any_hit, OUT(BvhHit) 
     float stack_entry[BVH_STACK_SIZE];
     uint stack_size = 0u;
     uint node_index = 0u;
-    while (true) {
+    bool done = false;
+    while (!done) {
+        // Intersect the leaves among the four children; keep the interior ones that are hit.
         BvhNode node = BVH_NODE(node_index);
-        float entry0;
-        float entry1;
-        bool visit0 = bvh_box_hit(node.lo0, node.hi0, r, hit.t, entry0);
-        bool visit1 = bvh_box_hit(node.lo1, node.hi1, r, hit.t, entry1);
-        // Leaves are intersected at once; only interior children are left to visit.
-        if (visit0 && node.count0 != BVH_INTERIOR) {
-            if (bvh_leaf_hit(BVH_ARG node.ref0, node.count0, r, any_hit, hit) && any_hit) break;
-            visit0 = false;
-        }
-        if (visit1 && node.count1 != BVH_INTERIOR) {
-            if (bvh_leaf_hit(BVH_ARG node.ref1, node.count1, r, any_hit, hit) && any_hit) break;
-            visit1 = false;
-        }
-        // Descend into the nearer child, pushing the farther one.
-        if (visit0 && visit1) {
-            bool swap = entry1 < entry0;
-            node_index = swap ? node.ref1 : node.ref0;
-            if (stack_size < BVH_STACK_SIZE) {
-                stack_node[stack_size] = swap ? node.ref0 : node.ref1;
-                stack_entry[stack_size] = swap ? entry0 : entry1;
+        vec3 scale = bvh_node_scale(node.exponents);
+        float e0 = bvh_visit_child(BVH_ARG node, scale, 0u, r, any_hit, hit, done);
+        float e1 = bvh_visit_child(BVH_ARG node, scale, 1u, r, any_hit, hit, done);
+        float e2 = bvh_visit_child(BVH_ARG node, scale, 2u, r, any_hit, hit, done);
+        float e3 = bvh_visit_child(BVH_ARG node, scale, 3u, r, any_hit, hit, done);
+        if (done) break;
+        // Sort them by entry distance (a sorting network), descend into the nearest, push the rest.
+        uint c0 = node.children.x;
+        uint c1 = node.children.y;
+        uint c2 = node.children.z;
+        uint c3 = node.children.w;
+        bvh_order(e0, c0, e1, c1);
+        bvh_order(e2, c2, e3, c3);
+        bvh_order(e0, c0, e2, c2);
+        bvh_order(e1, c1, e3, c3);
+        bvh_order(e1, c1, e2, c2);
+        if (e0 < FLOAT_MAX) {
+            node_index = c0;
+            if (e3 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
+                stack_node[stack_size] = c3;
+                stack_entry[stack_size] = e3;
                 ++stack_size;
             }
-            continue;
-        }
-        if (visit0 || visit1) {
-            node_index = visit0 ? node.ref0 : node.ref1;
+            if (e2 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
+                stack_node[stack_size] = c2;
+                stack_entry[stack_size] = e2;
+                ++stack_size;
+            }
+            if (e1 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
+                stack_node[stack_size] = c1;
+                stack_entry[stack_size] = e1;
+                ++stack_size;
+            }
             continue;
         }
         // Pop the next node that the ray still reaches before its closest hit so far.
@@ -289,10 +355,8 @@ SHARED_END
 #include <cstddef>
 namespace vkskel::shared {
 static_assert(sizeof(BvhNode) == 64);
-static_assert(offsetof(BvhNode, lo0) == 0 && offsetof(BvhNode, ref0) == 12);
-static_assert(offsetof(BvhNode, hi0) == 16 && offsetof(BvhNode, count0) == 28);
-static_assert(offsetof(BvhNode, lo1) == 32 && offsetof(BvhNode, ref1) == 44);
-static_assert(offsetof(BvhNode, hi1) == 48 && offsetof(BvhNode, count1) == 60);
+static_assert(offsetof(BvhNode, exponents) == 12 && offsetof(BvhNode, lo) == 16);
+static_assert(offsetof(BvhNode, hi) == 32 && offsetof(BvhNode, children) == 48);
 static_assert(sizeof(BvhTriangle) == 48);
 static_assert(offsetof(BvhTriangle, v1) == 16 && offsetof(BvhTriangle, v2) == 32);
 static_assert(sizeof(BvhRay) == 32);

@@ -9,7 +9,6 @@
 
 SHARED_BEGIN
 
-const uint RNG_PRIME_1 = 2654435761u;
 const uint RNG_PRIME_2 = 2246822519u;
 const uint RNG_PRIME_3 = 3266489917u;
 const uint RNG_PRIME_4 = 668265263u;

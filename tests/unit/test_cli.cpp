@@ -75,11 +75,22 @@ TEST(Cli, Defaults) {
 
 // Every option, set.
 TEST(Cli, EveryOption) {
-    ParseResult r = render({"--out", "x.PNG", "--spp", "16", "--time", "2.5", "--width", "320",
-                            "--height", "200", "--camera", "Top", "--seed", "18446744073709551615",
-                            "--max-depth", "7", "--no-nee", "--sampling", "skeleton", "--c-skel",
-                            "0.25", "--skeleton-strength", "3.5", "--voxels", "256", "--device",
-                            "1", "--validate", "--stats", "s.json", "--preview", "--exposure=-1.5",
+    ParseResult r = render({"--out",       "x.PNG",
+                            "--spp",       "16",
+                            "--time",      "2.5",
+                            "--width",     "320",
+                            "--height",    "200",
+                            "--camera",    "Top",
+                            "--seed",      "18446744073709551615",
+                            "--max-depth", "7",
+                            "--no-nee",    "--sampling",
+                            "skeleton",    "--c-skel",
+                            "0.25",        "--skeleton-strength",
+                            "3.5",         "--voxels",
+                            "256",         "--device",
+                            "1",           "--validate",
+                            "--stats",     "s.json",
+                            "--preview",   "--exposure=-1.5",
                             "--quiet"});
     ASSERT_EQ(r.kind, ParseResult::Kind::render) << r.message;
     const Options& o = r.render;
@@ -233,8 +244,7 @@ TEST(Cli, SkeletonSubcommandRefusals) {
     expect_refused(parse({"skeleton", "--scene", "s.gltf", "--voxels", "7"}), "--voxels");
     expect_refused(parse({"skeleton", "--scene", "s.gltf", "--voxels", "2000"}), "--voxels");
     expect_refused(parse({"skeleton", "--scene", "s.gltf", "--out", "k.obj"}), "--out");
-    expect_refused(parse({"skeleton", "--scene", "s.gltf", "--void", "/no/such/v.raw"}),
-                   "--void");
+    expect_refused(parse({"skeleton", "--scene", "s.gltf", "--void", "/no/such/v.raw"}), "--void");
     expect_refused(parse({"skeleton", "--scene", "s.gltf", "--spp", "4"}), "--spp");
     expect_refused(parse({"--spp", "4", "skeleton", "--scene", "s.gltf"}), "--spp");
 }
@@ -244,11 +254,30 @@ TEST(Cli, Help) {
     ParseResult r = parse({"--help"});
     EXPECT_EQ(r.kind, ParseResult::Kind::exit);
     EXPECT_EQ(r.exit_code, 0);
-    for (const char* option :
-         {"--scene", "--out", "--spp", "--time", "--width", "--height", "--camera", "--seed",
-          "--max-depth", "--no-nee", "--sampling", "--c-skel", "--skeleton-strength", "--voxels",
-          "--device", "--list-devices", "--validate", "--stats", "--preview", "--exposure",
-          "--quiet", "--version", "--help", "skeleton"})
+    for (const char* option : {"--scene",
+                               "--out",
+                               "--spp",
+                               "--time",
+                               "--width",
+                               "--height",
+                               "--camera",
+                               "--seed",
+                               "--max-depth",
+                               "--no-nee",
+                               "--sampling",
+                               "--c-skel",
+                               "--skeleton-strength",
+                               "--voxels",
+                               "--device",
+                               "--list-devices",
+                               "--validate",
+                               "--stats",
+                               "--preview",
+                               "--exposure",
+                               "--quiet",
+                               "--version",
+                               "--help",
+                               "skeleton"})
         EXPECT_NE(r.message.find(option), std::string::npos) << option;
     ParseResult s = parse({"skeleton", "--help"});
     EXPECT_EQ(s.exit_code, 0);

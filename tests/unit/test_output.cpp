@@ -172,8 +172,8 @@ TEST_F(OutputTest, ExrFileHasContractChannelsAndAttributes) {
     int32_t spp = 0;
     std::memcpy(&spp, attributes["vkskel.spp"].second.data(), 4);
     EXPECT_EQ(spp, 4096);
-    EXPECT_EQ(attributes["vkskel.seed"], std::make_pair(std::string("string"),
-                                                        std::string("9223372036854788153")));
+    EXPECT_EQ(attributes["vkskel.seed"],
+              std::make_pair(std::string("string"), std::string("9223372036854788153")));
     EXPECT_EQ(attributes["vkskel.version"].second, "0.1.0");
     EXPECT_EQ(attributes["vkskel.scene"].second, "scenes/cornell-box.gltf");
     EXPECT_EQ(attributes["vkskel.sampling"].second, "mis");
@@ -219,8 +219,8 @@ TEST_F(OutputTest, PngValuesThroughTheSrgbCurve) {
     Image image;
     image.width = 3;
     image.height = 2;
-    image.rgb = {0.0f, 0.002f, 0.18f, 0.5f, 1.0f, 4.0f, -1.0f, 0.25f, 0.5f,
-                 0.18f, 0.18f, 0.18f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f};
+    image.rgb = {0.0f,  0.002f, 0.18f, 0.5f, 1.0f, 4.0f, -1.0f, 0.25f, 0.5f,
+                 0.18f, 0.18f,  0.18f, 1.0f, 0.0f, 0.0f, 0.0f,  0.0f,  1.0f};
     write_png(path("a.png"), image, 0.0f);
     int w = 0, h = 0, n = 0;
     unsigned char* pixels = stbi_load(path("a.png").c_str(), &w, &h, &n, 0);
@@ -230,8 +230,8 @@ TEST_F(OutputTest, PngValuesThroughTheSrgbCurve) {
     EXPECT_EQ(w, 3);
     EXPECT_EQ(h, 2);
     EXPECT_EQ(n, 3);
-    std::vector<int> expected = {0, 7, 118, 188, 255, 255, 0, 137, 188,
-                                 118, 118, 118, 255, 0, 0, 0, 0, 255};
+    std::vector<int> expected = {0,   7,   118, 188, 255, 255, 0, 137, 188,
+                                 118, 118, 118, 255, 0,   0,   0, 0,   255};
     EXPECT_EQ(got, expected);
 }
 

@@ -19,7 +19,7 @@ using vkskel::stats::UniformSource;
 
 // Every chi-square test of this executable shares the family-wise significance.
 constexpr int kChi2Tests = 9;
-constexpr std::int64_t kSamples = 400'000;
+constexpr std::int64_t kSamples = 2'000'000;
 
 // The five counters, one of which a test sweeps.
 struct Counters {

@@ -61,9 +61,9 @@ TEST(Stats, FullObject) {
     EXPECT_EQ(j["spp"], 64);
     EXPECT_EQ(j["seed"].get<uint64_t>(), 18446744073709551615ull);
     EXPECT_EQ(j["sampling"], "mis");
-    EXPECT_EQ(keys(j["seconds"]), (std::vector<std::string>{"load", "bvh", "voxelize",
-                                                            "skeleton", "importance",
-                                                            "pipelines", "render", "total"}));
+    EXPECT_EQ(keys(j["seconds"]),
+              (std::vector<std::string>{"load", "bvh", "voxelize", "skeleton", "importance",
+                                        "pipelines", "render", "total"}));
     EXPECT_DOUBLE_EQ(j["seconds"]["render"].get<double>(), 10.0);
     EXPECT_DOUBLE_EQ(j["seconds"]["total"].get<double>(), 12.5);
     EXPECT_EQ(j["rays"]["extension"].get<uint64_t>(), 123456789012ull);

@@ -1,0 +1,250 @@
+#pragma once
+// ParDirCollapse(X, W, ℓ) (Alg. 1): iterations ("layers") of directional parallel collapse.
+// Each iteration fixes L = closure of Border(X) once, then for each (axis, orientation,
+// dimension) step removes, all at once, the free pairs (f, g) of the current X with that
+// direction, orientation and dim f, f in L and g not protected. Linear time: a candidate list
+// holds the faces whose coface count may have dropped to one; nothing is rescanned.
+//
+// A Policy plugs in what the runs differ by:
+//   bool may_not_remove(uint32_t g) const           beyond the cell's protect bit (W)
+//   void begin_iteration(CellGrid&, uint32_t k)      serial, before the iteration's border scan
+//   void removed(uint32_t f, uint32_t g, uint32_t k) just before the pair goes (concurrently
+//                                                    for distinct pairs of one step)
+//   void became_facet(uint32_t h, uint32_t k, int thread)  h lost its last coface in
+//                                                    iteration k (may repeat for one h)
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "skeleton/complex.h"
+#include "skeleton/parallel.h"
+
+namespace vkskel::skeleton {
+
+inline constexpr uint32_t k_unbounded_layers = 0xFFFFFFFFu;
+// The (axis, orientation, dimension) steps of one iteration: x, y, z; negative orientation
+// first (c_f - c_g < 0); dim f = 3, 2, 1.
+inline constexpr int k_step_count = 18;
+
+inline int step_index(int axis, int orientation, int f_dimension) {
+    return axis * 6 + orientation * 3 + (3 - f_dimension);
+}
+// The step of the free pair (f, g) whose f sits in coface slot `slot` of g.
+inline int step_of(const CellNeighbours& g, int slot) {
+    return step_index(g.coface_axis[slot], g.coface_sign[slot] > 0 ? 1 : 0, g.dimension + 1);
+}
+
+struct FreePair {
+    uint32_t g;
+    uint32_t f;
+};
+
+struct CollapseReport {
+    uint32_t iterations = 0;  // iterations that removed something
+    uint64_t pairs = 0;       // pairs removed
+};
+
+// The policy of a run that only obeys the protect bits.
+struct PlainPolicy {
+    bool may_not_remove(uint32_t) const { return false; }
+    void begin_iteration(CellGrid&, uint32_t) {}
+    void removed(uint32_t, uint32_t, uint32_t) {}
+    void became_facet(uint32_t, uint32_t, int) {}
+};
+
+template <class Policy>
+class DirCollapse {
+public:
+    // Steps with at least parallel_min pairs are split among the pool's threads.
+    DirCollapse(CellGrid& grid, Policy& policy, WorkerPool& pool, size_t parallel_min = 4096)
+        : m_grid(grid), m_policy(policy), m_pool(pool), m_parallel_min(std::max<size_t>(parallel_min, 2)) {
+        const size_t threads = static_cast<size_t>(pool.size());
+        m_next.resize(threads), m_border.resize(threads);
+        for (auto& bucket : m_buckets) bucket.resize(threads);
+    }
+
+    // Runs at most max_layers iterations; the grid is collapsed in place.
+    CollapseReport run(uint32_t max_layers) {
+        CollapseReport report;
+        seed_candidates();
+        for (uint32_t k = 1; k <= max_layers; ++k) {
+            m_policy.begin_iteration(m_grid, k);
+            if (scan_candidates() == 0) break;
+            set_border(true);
+            uint64_t removed = 0;
+            for (int step = 0; step < k_step_count; ++step) removed += run_step(step, k);
+            set_border(false);
+            // Safety net: an iteration with free pairs always removes some.
+            if (removed == 0) break;
+            report.iterations = k, report.pairs += removed;
+        }
+        clear_queue();
+        return report;
+    }
+
+private:
+    static constexpr uint32_t k_invalid = 0xFFFFFFFFu;
+
+    bool removable(uint32_t g, uint8_t s) const {
+        return (s & cell::present) && !(s & cell::protect) && !m_policy.may_not_remove(g);
+    }
+
+    // Every cell of X with exactly one coface starts on the candidate list.
+    void seed_candidates() {
+        m_grid.for_each_cell(m_pool, [&](int thread, uint32_t i, glm::ivec3) {
+            const uint8_t s = m_grid.state(i);
+            if ((s & cell::type_mask) == cell::type_mask || !removable(i, s)) return;
+            int slot;
+            if (m_grid.present_cofaces(i, &slot) == 1) m_next[thread].push_back(i);
+        });
+    }
+
+    // The iteration's free pairs: into the buckets of their steps, their f into Border.
+    size_t scan_candidates() {
+        flatten(m_next, m_work_cells);
+        m_pool.for_chunks(m_work_cells.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
+            for (size_t n = begin; n < end; ++n) {
+                const uint32_t g = m_work_cells[n];
+                const uint8_t s = m_grid.load(g);
+                m_grid.atomic(g).store(s & ~cell::queued, std::memory_order_relaxed);
+                if (!removable(g, s)) continue;
+                int slot;
+                if (m_grid.present_cofaces(g, &slot) != 1) continue;
+                const CellNeighbours& table = m_grid.neighbours(s);
+                const uint32_t f = static_cast<uint32_t>(g + table.cofaces[slot]);
+                m_buckets[step_of(table, slot)][thread].push_back({g, f});
+                m_border[thread].push_back(f);
+            }
+        });
+        size_t pairs = 0;
+        for (const auto& list : m_border) pairs += list.size();
+        return pairs;
+    }
+
+    // Sets (or clears) the border bit of every f found by the scan.
+    void set_border(bool on) {
+        size_t total = 0;
+        for (const auto& list : m_border) total += list.size();
+        auto mark = [&](int thread) {
+            for (uint32_t f : m_border[thread]) {
+                const uint8_t s = m_grid.load(f);
+                m_grid.atomic(f).store(on ? (s | cell::border) : (s & ~cell::border),
+                                       std::memory_order_relaxed);
+            }
+            if (!on) m_border[thread].clear();
+        };
+        if (total >= m_parallel_min) m_pool.run_all(mark);
+        else for (int t = 0; t < m_pool.size(); ++t) mark(t);
+    }
+
+    // f in L = closure of Border: f or a cell containing f is a border cell.
+    bool in_l(uint32_t f) const {
+        const uint8_t s = m_grid.load(f);
+        if (s & cell::border) return true;
+        const CellNeighbours& table = m_grid.neighbours(s);
+        for (int n = 0; n < table.star_count; ++n) {
+            if (m_grid.load(static_cast<uint32_t>(f + table.star[n])) & cell::border) return true;
+        }
+        return false;
+    }
+
+    // Marks h as queued; true when this call set the mark (the one that pushes h).
+    bool try_queue(uint32_t h, bool concurrent) {
+        if (concurrent) return !(m_grid.atomic(h).fetch_or(cell::queued, std::memory_order_relaxed) & cell::queued);
+        uint8_t& s = m_grid.data()[h];
+        if (s & cell::queued) return false;
+        s |= cell::queued;
+        return true;
+    }
+
+    // One (axis, orientation, dimension) step: remove the step's pairs that are still free,
+    // then look at the faces of what went for newly free pairs.
+    uint64_t run_step(int step, uint32_t k) {
+        flatten(m_buckets[step], m_work_pairs);
+        if (m_work_pairs.empty()) return 0;
+        const bool concurrent = m_work_pairs.size() >= m_parallel_min && m_pool.size() > 1;
+        const size_t min_parallel = concurrent ? 0 : m_work_pairs.size() + 1;
+        // Phase 1: a pair whose f is still present is still free (cofaces only go away).
+        std::array<uint64_t, 64> removed{};
+        m_pool.for_chunks(m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
+            for (size_t n = begin; n < end; ++n) {
+                FreePair& p = m_work_pairs[n];
+                if (!(m_grid.load(p.f) & cell::present)) {
+                    p.f = k_invalid;
+                    continue;
+                }
+                m_policy.removed(p.f, p.g, k);
+                m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present, std::memory_order_relaxed);
+                m_grid.atomic(p.g).store(m_grid.load(p.g) & ~cell::present, std::memory_order_relaxed);
+                ++removed[thread];
+            }
+        });
+        // Phase 2: faces of removed cells whose coface count dropped to one are new candidates.
+        m_pool.for_chunks(m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
+            for (size_t n = begin; n < end; ++n) {
+                const FreePair& p = m_work_pairs[n];
+                if (p.f == k_invalid) continue;
+                visit_faces(p.f, step, k, thread, concurrent);
+                visit_faces(p.g, step, k, thread, concurrent);
+            }
+        });
+        uint64_t total = 0;
+        for (uint64_t r : removed) total += r;
+        return total;
+    }
+
+    void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread, bool concurrent) {
+        const CellNeighbours& table = m_grid.neighbours(m_grid.load(cell_index));
+        for (int n = 0; n < table.face_count; ++n) {
+            const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
+            const uint8_t s = m_grid.load(h);
+            if (!(s & cell::present) || (s & cell::protect)) continue;
+            int slot = 0;
+            const int count = m_grid.present_cofaces(h, &slot);
+            if (count == 0) m_policy.became_facet(h, k, thread);
+            if (count != 1 || m_policy.may_not_remove(h) || !try_queue(h, concurrent)) continue;
+            m_next[thread].push_back(h);
+            // Freed within the iteration: it may still go now, in a later step, if f is in L.
+            const CellNeighbours& h_table = m_grid.neighbours(s);
+            const int h_step = step_of(h_table, slot);
+            const uint32_t f = static_cast<uint32_t>(h + h_table.cofaces[slot]);
+            if (h_step > step && in_l(f)) m_buckets[h_step][thread].push_back({h, f});
+        }
+    }
+
+    // Clears the queued marks left on the candidate list when the run stops early.
+    void clear_queue() {
+        for (auto& list : m_next) {
+            for (uint32_t h : list) m_grid.data()[h] &= static_cast<uint8_t>(~cell::queued);
+            list.clear();
+        }
+    }
+
+    template <class T>
+    static void flatten(std::vector<std::vector<T>>& lists, std::vector<T>& out) {
+        out.clear();
+        for (auto& list : lists) {
+            out.insert(out.end(), list.begin(), list.end());
+            list.clear();
+        }
+    }
+
+    CellGrid& m_grid;
+    Policy& m_policy;
+    WorkerPool& m_pool;
+    size_t m_parallel_min;
+    std::vector<std::vector<uint32_t>> m_next;    // per thread: candidates for the next scan
+    std::vector<std::vector<uint32_t>> m_border;  // per thread: Border(X) of this iteration
+    std::array<std::vector<std::vector<FreePair>>, k_step_count> m_buckets;  // per step, thread
+    std::vector<uint32_t> m_work_cells;
+    std::vector<FreePair> m_work_pairs;
+};
+
+// ParDirCollapse with the protect bits as W.
+inline CollapseReport par_dir_collapse(CellGrid& grid, uint32_t max_layers, WorkerPool& pool) {
+    PlainPolicy policy;
+    return DirCollapse<PlainPolicy>(grid, policy, pool).run(max_layers);
+}
+
+}  // namespace vkskel::skeleton

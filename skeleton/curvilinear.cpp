@@ -1,0 +1,141 @@
+#include "skeleton/curvilinear.h"
+
+#include <algorithm>
+#include <vector>
+
+namespace vkskel::skeleton {
+
+namespace {
+
+// Protects an edge and its two vertices.
+void protect_edge(CellGrid& grid, uint32_t edge) {
+    uint8_t* state = grid.data();
+    state[edge] |= cell::protect;
+    const CellNeighbours& table = grid.neighbours(state[edge]);
+    for (int n = 0; n < table.face_count; ++n) state[edge + table.faces[n]] |= cell::protect;
+}
+
+// The largest lifespan among the squares of X around edge e (at most 4).
+int max_square_lifespan(const CellGrid& grid, const DeathMap& dates, uint32_t edge) {
+    const CellNeighbours& table = grid.neighbours(grid.state(edge));
+    int best = 0;
+    for (int n = 0; n < table.coface_count; ++n) {
+        const uint32_t square = static_cast<uint32_t>(edge + table.cofaces[n]);
+        if (dates.in_x(square)) best = std::max<int>(best, dates.lifespan(grid, square));
+    }
+    return best;
+}
+
+// The online policy: when an edge becomes a facet at iteration k, it is scheduled for
+// protection at the first iteration j whose start proves Lifespan > Decenter + threshold.
+class OnlinePolicy {
+public:
+    OnlinePolicy(const CellGrid& grid, const DistanceMaps& maps, Loc1Rule rule, int threads)
+        : m_grid(grid), m_maps(maps), m_rule(rule), m_pending(static_cast<size_t>(threads)) {
+        if (rule == Loc1Rule::max_over_squares) m_dates = DeathMap(grid.cell_count());
+        if (rule == Loc1Rule::max_over_squares) init_dates();
+    }
+
+    bool may_not_remove(uint32_t) const { return false; }
+    void removed(uint32_t f, uint32_t g, uint32_t k) {
+        if (m_rule == Loc1Rule::max_over_squares) {
+            m_dates.set(f, static_cast<uint16_t>(k)), m_dates.set(g, static_cast<uint16_t>(k));
+        }
+    }
+    void became_facet(uint32_t h, uint32_t k, int thread) {
+        if (m_grid.dimension(h) == 1) m_pending[thread].push_back({h, k});
+    }
+    void begin_iteration(CellGrid& grid, uint32_t k) {
+        schedule_pending();
+        if (k >= m_schedule.size()) return;
+        // Protect the scheduled edges still in X.
+        for (uint32_t edge : m_schedule[k]) {
+            if ((grid.state(edge) & cell::present) && !(grid.state(edge) & cell::protect)) {
+                protect_edge(grid, edge);
+                ++protected_edges;
+            }
+        }
+        m_schedule[k].clear();
+    }
+
+    uint64_t protected_edges = 0;
+
+private:
+    struct Pending {
+        uint32_t edge;
+        uint32_t birth;
+    };
+
+    void init_dates() {
+        for (size_t i = 0; i < m_grid.cell_count(); ++i) {
+            m_dates.set(static_cast<uint32_t>(i), (m_grid.state(static_cast<uint32_t>(i)) & cell::present) ? k_never : k_not_in_x);
+        }
+    }
+
+    // The first iteration at whose start the edge, still present, passes the threshold.
+    void schedule_pending() {
+        for (auto& list : m_pending) {
+            for (const Pending& p : list) {
+                const glm::ivec3 k = m_grid.coords(p.edge);
+                const uint32_t threshold = m_rule == Loc1Rule::birth
+                                               ? p.birth
+                                               : static_cast<uint32_t>(max_square_lifespan(m_grid, m_dates, p.edge));
+                const size_t when = p.birth + static_cast<uint32_t>(m_maps.decenter(k)) + threshold + 1;
+                if (when >= m_schedule.size()) m_schedule.resize(when + 1);
+                m_schedule[when].push_back(p.edge);
+            }
+            list.clear();
+        }
+    }
+
+    const CellGrid& m_grid;
+    const DistanceMaps& m_maps;
+    Loc1Rule m_rule;
+    DeathMap m_dates;
+    std::vector<std::vector<Pending>> m_pending;
+    std::vector<std::vector<uint32_t>> m_schedule;
+};
+
+}  // namespace
+
+bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
+                uint32_t edge, glm::ivec3 k, Loc1Rule rule) {
+    const uint16_t death = dates.death(edge);
+    // Edges that never die (tunnel loops, cavity surfaces) always qualify.
+    if (death == k_never) return true;
+    const int birth = dates.birth(grid, edge);
+    const int lifespan = death - birth;
+    const int threshold = rule == Loc1Rule::birth ? birth : max_square_lifespan(grid, dates, edge);
+    return lifespan > maps.decenter(k) + threshold;
+}
+
+uint64_t protect_loc1(CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
+                      Loc1Rule rule, WorkerPool& pool) {
+    // Find the edges in parallel, then protect them (vertices are shared) on one thread.
+    std::vector<std::vector<uint32_t>> kept(static_cast<size_t>(pool.size()));
+    grid.for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3 k) {
+        const uint8_t s = grid.state(i);
+        if (!(s & cell::present) || cell::dimension_of_type(cell::type(s)) != 1) return;
+        if (keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
+    });
+    uint64_t count = 0;
+    for (const auto& list : kept) {
+        for (uint32_t edge : list) protect_edge(grid, edge);
+        count += list.size();
+    }
+    return count;
+}
+
+CollapseReport thin_to_curves(CellGrid& grid, WorkerPool& pool) {
+    return par_dir_collapse(grid, k_unbounded_layers, pool);
+}
+
+CollapseReport thin_online(CellGrid& grid, const DistanceMaps& maps, Loc1Rule rule,
+                           WorkerPool& pool, uint64_t* protected_edges) {
+    OnlinePolicy policy(grid, maps, rule, pool.size());
+    CollapseReport report = DirCollapse<OnlinePolicy>(grid, policy, pool).run(k_unbounded_layers);
+    if (protected_edges) *protected_edges = policy.protected_edges;
+    return report;
+}
+
+}  // namespace vkskel::skeleton

@@ -1,0 +1,43 @@
+#pragma once
+// The distance map D (6-distance from a void voxel to the nearest non-void voxel, the outside
+// of the grid counting as non-void), the opening function Ω (radius of the largest maximal
+// ball that contains a voxel) and their extension to lower faces, D̃, Ω̃ and the
+// decenterness Ω̃ - D̃ (sect. 4.2).
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "skeleton/parallel.h"
+
+namespace vkskel::skeleton {
+
+// D per voxel (0 off the void), exact, by separable 1D passes (L1 is a sum over axes).
+std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& void_mask,
+                                   WorkerPool& pool);
+
+// Ω per voxel: max{ D(y) : d1(x, y) < D(y) } on the void, 0 elsewhere. Ball centres by
+// decreasing radius, one multi-source BFS per radius that carries the remaining reach and
+// skips voxels already reached with at least that reach; only centres with no 6-neighbour of
+// D + 1 (whose ball is not inside a neighbour's) are seeded.
+std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance);
+
+// Maps per voxel and their face extensions.
+struct DistanceMaps {
+    glm::ivec3 dims{0};
+    std::vector<uint16_t> d;
+    std::vector<uint16_t> omega;
+
+    // The max of a voxel map over the cubes that contain the face at Khalimsky coords k (8 for
+    // a vertex, 4 for an edge, 2 for a square, 1 for a cube; cubes off the grid count 0).
+    static uint16_t face_max(const std::vector<uint16_t>& map, glm::ivec3 dims, glm::ivec3 k);
+    uint16_t d_face(glm::ivec3 k) const { return face_max(d, dims, k); }
+    uint16_t omega_face(glm::ivec3 k) const { return face_max(omega, dims, k); }
+    // Ω̃(f) - D̃(f) >= 0.
+    int decenter(glm::ivec3 k) const { return omega_face(k) - d_face(k); }
+};
+
+DistanceMaps compute_distance_maps(glm::ivec3 dims, const std::vector<uint8_t>& void_mask,
+                                   WorkerPool& pool);
+
+}  // namespace vkskel::skeleton

@@ -1,0 +1,122 @@
+// Scenes with a known answer, rendered by the vkskel program on the Vulkan device: the white
+// furnace and a diffuse plane under a parallel rectangular light, with NEE on and off. Each
+// compares the image mean with the exact value within a bound from the measured variance.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "host/output_exr.h"
+#include "support/gltf_writer.h"
+#include "support/run_vkskel.h"
+
+namespace vkskel::test {
+namespace {
+
+// The image mean over pixels and channels and the variance of that mean.
+struct MeanEstimate {
+    double mean = 0, variance = 0;
+};
+
+MeanEstimate mean_of(const Image& image) {
+    MeanEstimate e;
+    double n = double(image.rgb.size());
+    for (size_t i = 0; i < image.rgb.size(); ++i) e.mean += image.rgb[i], e.variance += image.variance[i];
+    e.mean /= n;
+    // Channels of one pixel are correlated: bound their covariance by treating them as one.
+    e.variance = 3.0 * e.variance / (n * n);
+    return e;
+}
+
+// Renders `scene` and returns its mean estimate; fails the test if vkskel fails.
+MeanEstimate render_mean(const TempDir& dir, const TestScene& scene, const std::string& options) {
+    scene.write(dir.file("scene.gltf"));
+    RunResult run = run_vkskel("--scene " + dir.file("scene.gltf") + " --out " + dir.file("out.exr") +
+                               " --sampling brdf --quiet " + options);
+    EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+    return mean_of(read_exr(dir.file("out.exr")));
+}
+
+// |estimate - expected| within 4.5 standard errors (two-sided p ~ 7e-6 per check).
+void expect_agrees(const MeanEstimate& e, double expected) {
+    double sigma = std::sqrt(e.variance);
+    EXPECT_LT(std::abs(e.mean - expected), 4.5 * sigma + 1e-6 * expected)
+        << "mean " << e.mean << " expected " << expected << " sigma " << sigma;
+    EXPECT_LT(sigma, 0.02 * expected) << "too noisy to test anything";
+}
+
+// Inside a closed diffuse sphere of albedo rho emitting Le everywhere, L = Le / (1 - rho).
+TestScene furnace(float rho, float le) {
+    TestScene scene;
+    TestMaterial m;
+    m.base_color = glm::vec3(rho);
+    m.emission = glm::vec3(le);
+    m.double_sided = true;
+    int wall = scene.material(m);
+    scene.sphere(wall, glm::vec3(0.0f), 1.0f, 12, true);
+    TestCamera camera;
+    camera.position = glm::vec3(0.1f, 0.2f, 0.0f);
+    camera.target = glm::vec3(0.5f, 0.1f, -1.0f);
+    camera.yfov = 1.2f;
+    scene.camera(camera);
+    return scene;
+}
+
+TEST(Analytic, WhiteFurnaceWithNee) {
+    TempDir dir;
+    expect_agrees(render_mean(dir, furnace(0.6f, 1.0f), "--width 16 --height 16 --spp 64"), 1.0 / 0.4);
+}
+
+TEST(Analytic, WhiteFurnaceWithoutNee) {
+    TempDir dir;
+    expect_agrees(render_mean(dir, furnace(0.6f, 1.0f), "--width 16 --height 16 --spp 64 --no-nee"),
+                  1.0 / 0.4);
+}
+
+// View factor from a point to a parallel a x b rectangle at height c with one corner above it.
+double corner_view_factor(double a, double b, double c) {
+    double x = a / c, y = b / c;
+    double sx = std::sqrt(1 + x * x), sy = std::sqrt(1 + y * y);
+    return (x / sx * std::atan(y / sx) + y / sy * std::atan(x / sy)) / (2 * M_PI);
+}
+
+// A Lambertian floor of albedo rho under a black, one-sided, downward-facing square light of
+// radiance Le at height h: at the point below the light's centre L = rho Le F.
+TestScene plane_under_light(float rho, float le, float half, float h) {
+    TestScene scene;
+    TestMaterial floor_material;
+    floor_material.base_color = glm::vec3(rho);
+    int floor = scene.material(floor_material);
+    TestMaterial light_material;
+    light_material.base_color = glm::vec3(0.0f);
+    light_material.emission = glm::vec3(le);
+    int light = scene.material(light_material);
+    float s = 5.0f;
+    scene.quad(floor, {-s, 0, -s}, {-s, 0, s}, {s, 0, s}, {s, 0, -s});
+    scene.quad(light, {-half, h, -half}, {half, h, -half}, {half, h, half}, {-half, h, half});
+    TestCamera camera;
+    camera.position = glm::vec3(0.0f, 0.5f * h, 0.0f);
+    camera.target = glm::vec3(0.0f);
+    camera.up = glm::vec3(0.0f, 0.0f, -1.0f);
+    camera.yfov = 0.002f;
+    scene.camera(camera);
+    return scene;
+}
+
+TEST(Analytic, PlaneUnderParallelLight) {
+    const float rho = 0.5f, le = 4.0f, half = 0.5f, h = 1.0f;
+    double expected = rho * le * 4.0 * corner_view_factor(half, half, h);
+    TempDir dir;
+    auto scene = plane_under_light(rho, le, half, h);
+    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 64"), expected);
+}
+
+TEST(Analytic, PlaneUnderParallelLightWithoutNee) {
+    const float rho = 0.5f, le = 4.0f, half = 0.5f, h = 1.0f;
+    double expected = rho * le * 4.0 * corner_view_factor(half, half, h);
+    TempDir dir;
+    auto scene = plane_under_light(rho, le, half, h);
+    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 256 --no-nee"), expected);
+}
+
+}  // namespace
+}  // namespace vkskel::test

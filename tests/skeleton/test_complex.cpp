@@ -1,0 +1,92 @@
+// The Khalimsky grid Φ(void)⁻ and the Betti numbers of cubical complexes.
+#include <gtest/gtest.h>
+
+#include "skeleton/betti.h"
+#include "skeleton/complex.h"
+#include "volumes.h"
+
+namespace vkskel::skeleton {
+namespace {
+
+using testing::Volume;
+
+CellGrid complex_of(const Volume& v, WorkerPool& pool) {
+    return CellGrid::from_void(v.grid.dims, v.void_mask, pool);
+}
+
+TEST(Complex, SingleVoxelIsACubeWithAllItsFaces) {
+    WorkerPool pool(1);
+    std::vector<uint8_t> one = {1};
+    const CellGrid grid = CellGrid::from_void({1, 1, 1}, one, pool);
+    EXPECT_EQ(grid.khalimsky_dims(), glm::ivec3(3));
+    const std::array<uint64_t, 4> counts = grid.count_by_dimension(pool);
+    EXPECT_EQ(counts, (std::array<uint64_t, 4>{8, 12, 6, 1}));
+    EXPECT_EQ(grid.dimension(grid.index({1, 1, 1})), 3);
+    EXPECT_EQ(grid.dimension(grid.index({0, 1, 1})), 2);
+    EXPECT_EQ(grid.dimension(grid.index({0, 0, 1})), 1);
+    EXPECT_EQ(grid.dimension(grid.index({2, 2, 2})), 0);
+    EXPECT_EQ(grid.coords(grid.index({2, 0, 1})), glm::ivec3(2, 0, 1));
+}
+
+TEST(Complex, CellsArePresentExactlyWhenAVoxelAroundThemIsVoid) {
+    WorkerPool pool(2);
+    const Volume v = testing::random_voxels({7, 6, 5}, 3, 0.5f);
+    const CellGrid grid = complex_of(v, pool);
+    const glm::ivec3 k = grid.khalimsky_dims();
+    for (int c = 0; c < k.z; ++c) {
+        for (int b = 0; b < k.y; ++b) {
+            for (int a = 0; a < k.x; ++a) {
+                // The voxels whose closed box holds this cell.
+                bool any = false;
+                for (int z = (c - 1) >> 1; z <= c >> 1; ++z)
+                    for (int y = (b - 1) >> 1; y <= b >> 1; ++y)
+                        for (int x = (a - 1) >> 1; x <= a >> 1; ++x)
+                            if (v.grid.contains({x, y, z}) && v.void_mask[v.grid.index(x, y, z)]) any = true;
+                ASSERT_EQ(grid.present(grid.index({a, b, c})), any) << a << " " << b << " " << c;
+            }
+        }
+    }
+}
+
+TEST(Complex, NeighbourTablesMatchTheDefinitions) {
+    const CellGrid grid({3, 3, 3});
+    const uint32_t edge = grid.index({2, 3, 2});  // odd y: an edge along y
+    const CellNeighbours& n = grid.neighbours(grid.state(edge));
+    EXPECT_EQ(n.dimension, 1);
+    EXPECT_EQ(n.face_count, 2);
+    EXPECT_EQ(n.coface_count, 4);
+    EXPECT_EQ(n.star_count, 8);  // 4 squares and 4 cubes
+    EXPECT_EQ(edge + n.faces[0], grid.index({2, 2, 2}));
+    EXPECT_EQ(edge + n.faces[1], grid.index({2, 4, 2}));
+    const CellNeighbours& vertex = grid.neighbours(grid.state(grid.index({2, 2, 2})));
+    EXPECT_EQ(vertex.coface_count, 6);
+    EXPECT_EQ(vertex.star_count, 26);
+}
+
+TEST(Betti, OfTheSyntheticVolumes) {
+    WorkerPool pool(2);
+    for (const Volume& v : {testing::room_with_boxes(24), testing::two_rooms(24), testing::room_with_torus(24),
+                            testing::four_pillars(24), testing::corridor_maze(24)}) {
+        const Betti b = betti_numbers(complex_of(v, pool), pool);
+        EXPECT_EQ(b.b, v.betti) << v.name;
+        EXPECT_EQ(b.euler, v.betti[0] - v.betti[1] + v.betti[2]) << v.name;
+    }
+}
+
+TEST(Betti, HollowBallHasACavityAndTwoBallsTwoComponents) {
+    WorkerPool pool(1);
+    const Volume shell = testing::make_volume("shell", {12, 12, 12}, {1, 0, 1}, [](int x, int y, int z) {
+        return !testing::in_box(x, y, z, {4, 4, 4}, {7, 7, 7});
+    });
+    EXPECT_EQ(betti_numbers(complex_of(shell, pool), pool).b, shell.betti);
+    const Volume two = testing::make_volume("two", {12, 6, 6}, {2, 0, 0}, [](int x, int, int) { return x != 5; });
+    EXPECT_EQ(betti_numbers(complex_of(two, pool), pool).b, two.betti);
+    // Voxels touching along an edge only are one component of the complex.
+    const Volume diagonal = testing::make_volume("diagonal", {4, 4, 3}, {1, 0, 0}, [](int x, int y, int) {
+        return (x == 1 && y == 1) || (x == 2 && y == 2);
+    });
+    EXPECT_EQ(betti_numbers(complex_of(diagonal, pool), pool).b, diagonal.betti);
+}
+
+}  // namespace
+}  // namespace vkskel::skeleton

@@ -1,0 +1,113 @@
+// The expected shapes: a straight tube thins to one curve along its axis, a flat slab to a
+// curve (no square), and on every synthetic volume each void voxel maps to a node and every
+// node lies in the void.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "skeleton/skeleton.h"
+#include "volumes.h"
+
+namespace vkskel::skeleton {
+namespace {
+
+using testing::Volume;
+
+uint64_t squares_of(const Result& r) {
+    WorkerPool pool(1);
+    return r.complex.count_by_dimension(pool)[2];
+}
+
+// Whether the graph is one path: connected, no cycle, no node of degree > 2.
+bool is_one_path(const SkeletonGraph& g) {
+    if (g.nodes.empty() || g.edges.size() + 1 != g.nodes.size()) return false;
+    std::vector<int32_t> seen(g.nodes.size(), 0), stack = {0};
+    seen[0] = 1;
+    size_t reached = 1;
+    while (!stack.empty()) {
+        const int32_t n = stack.back();
+        stack.pop_back();
+        if (g.neighbours(n).size() > 2) return false;
+        for (int32_t m : g.neighbours(n)) {
+            if (!seen[m]) seen[m] = 1, ++reached, stack.push_back(m);
+        }
+    }
+    return reached == g.nodes.size();
+}
+
+TEST(Shapes, TubeThinsToOneCurveAlongItsAxis) {
+    const Volume v = testing::tube(64, 4.5f);
+    const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
+    ASSERT_FALSE(r.graph.nodes.empty());
+    EXPECT_EQ(squares_of(r), 0u);
+    EXPECT_TRUE(is_one_path(r.graph)) << r.graph.nodes.size() << " nodes, " << r.graph.edges.size() << " edges";
+    // Every node within one voxel of the axis (vertices sit on voxel corners), and the
+    // curve runs along most of the tube.
+    const float centre = 0.5f * static_cast<float>(v.grid.dims.y);
+    int lo = 1 << 30, hi = -1;
+    for (const SkeletonNode& n : r.graph.nodes) {
+        const glm::vec2 off(n.vertex.y / 2 - centre, n.vertex.z / 2 - centre);
+        EXPECT_LE(glm::length(off), 1.0f) << n.vertex.x << " " << n.vertex.y << " " << n.vertex.z;
+        lo = std::min(lo, n.vertex.x / 2), hi = std::max(hi, n.vertex.x / 2);
+    }
+    EXPECT_GE(hi - lo, v.grid.dims.x / 2);
+}
+
+TEST(Shapes, SlabGivesACurveNotASurface) {
+    for (int thickness : {3, 5}) {
+        const Volume v = testing::slab(30, thickness);
+        const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
+        EXPECT_EQ(squares_of(r), 0u) << "thickness " << thickness;
+        EXPECT_FALSE(r.graph.nodes.empty());
+        EXPECT_EQ(r.graph.edges.size() + 1, r.graph.nodes.size()) << "a tree";
+    }
+}
+
+TEST(Shapes, EveryVoidVoxelMapsToANodeAndEveryNodeIsInTheVoid) {
+    const std::vector<Volume> volumes = {testing::room_with_boxes(28), testing::two_rooms(28),
+                                         testing::room_with_torus(28), testing::four_pillars(28),
+                                         testing::corridor_maze(28), testing::random_blobs(22, 2, 16)};
+    for (const Volume& v : volumes) {
+        const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
+        ASSERT_FALSE(r.graph.nodes.empty()) << v.name;
+        for (size_t i = 0; i < v.void_mask.size(); ++i) {
+            if (v.void_mask[i]) {
+                ASSERT_GE(r.node_grid[i], 0) << v.name;
+                ASSERT_LT(r.node_grid[i], static_cast<int32_t>(r.graph.nodes.size()));
+            } else {
+                ASSERT_EQ(r.node_grid[i], -1) << v.name;
+            }
+        }
+        // A node is a corner of some void voxel, and node_at there finds a node.
+        for (const SkeletonNode& n : r.graph.nodes) {
+            bool in_void = false;
+            for (int dz = -1; dz <= 0; ++dz)
+                for (int dy = -1; dy <= 0; ++dy)
+                    for (int dx = -1; dx <= 0; ++dx) {
+                        const glm::ivec3 voxel = n.vertex / 2 + glm::ivec3(dx, dy, dz);
+                        in_void = in_void || (v.grid.contains(voxel) && v.void_mask[v.grid.index(voxel)]);
+                    }
+            EXPECT_TRUE(in_void) << v.name;
+            EXPECT_GT(n.distance, 0) << v.name;
+        }
+        // The graph's edges join nodes one grid step apart.
+        for (const auto& e : r.graph.edges) {
+            const glm::ivec3 d = glm::abs(r.graph.nodes[e[0]].vertex - r.graph.nodes[e[1]].vertex);
+            EXPECT_EQ(d.x + d.y + d.z, 2) << v.name;
+        }
+    }
+}
+
+TEST(Shapes, NodeAtReadsTheNodeGrid) {
+    const Volume v = testing::two_rooms(24);
+    const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
+    const glm::ivec3 voxel(3, 4, 5);
+    ASSERT_TRUE(v.void_mask[v.grid.index(voxel)]);
+    EXPECT_EQ(node_at(r, v.grid.voxel_center(voxel)), r.node_grid[v.grid.index(voxel)]);
+    EXPECT_EQ(node_at(r, v.grid.origin - glm::vec3(1.0f)), -1);
+    EXPECT_EQ(node_at(r, v.grid.voxel_center({0, 0, 0})), -1);  // a wall voxel
+}
+
+}  // namespace
+}  // namespace vkskel::skeleton

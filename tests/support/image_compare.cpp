@@ -1,0 +1,69 @@
+#include "support/image_compare.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "stats/chi2.h"
+
+namespace vkskel::test {
+namespace {
+
+// Block sums of value and variance for one channel.
+struct BlockSum {
+    double value = 0, variance = 0;
+};
+
+BlockSum block_sum(const Image& image, int bx, int by, int block, int channel) {
+    BlockSum sum;
+    for (int y = by * block; y < (by + 1) * block; ++y)
+        for (int x = bx * block; x < (bx + 1) * block; ++x) {
+            size_t i = 3 * (size_t(y) * image.width + x) + channel;
+            sum.value += image.rgb[i];
+            sum.variance += image.variance[i];
+        }
+    return sum;
+}
+
+}  // namespace
+
+std::string Comparison::describe() const {
+    std::ostringstream s;
+    s << "chi2 " << statistic << " on " << dof << " dof, p = " << p_value
+      << ", mean ratio test/ref = " << mean_ratio;
+    return s.str();
+}
+
+double image_mean(const Image& image) {
+    double sum = 0;
+    for (float v : image.rgb) sum += v;
+    return image.rgb.empty() ? 0 : sum / double(image.rgb.size());
+}
+
+Comparison compare_images(const Image& test, const Image& ref, int block) {
+    if (test.width != ref.width || test.height != ref.height)
+        throw std::runtime_error("compare_images: sizes differ");
+    if (test.variance.empty() || ref.variance.empty())
+        throw std::runtime_error("compare_images: an image has no variance layer");
+    Comparison c;
+    for (int by = 0; by < int(test.height) / block; ++by)
+        for (int bx = 0; bx < int(test.width) / block; ++bx)
+            for (int channel = 0; channel < 3; ++channel) {
+                BlockSum t = block_sum(test, bx, by, block, channel);
+                BlockSum r = block_sum(ref, bx, by, block, channel);
+                double variance = t.variance + r.variance;
+                if (variance <= 0) {
+                    // Both blocks are noise-free (black): they must agree exactly.
+                    if (std::abs(t.value - r.value) > 1e-6 * (1 + std::abs(r.value))) c.statistic += 1e6;
+                    continue;
+                }
+                c.statistic += (t.value - r.value) * (t.value - r.value) / variance;
+                ++c.dof;
+            }
+    c.p_value = c.dof ? stats::chi2_survival(c.statistic, c.dof) : 1.0;
+    double ref_mean = image_mean(ref);
+    c.mean_ratio = ref_mean > 0 ? image_mean(test) / ref_mean : 1.0;
+    return c;
+}
+
+}  // namespace vkskel::test
