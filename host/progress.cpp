@@ -51,7 +51,7 @@ Progress::Progress(std::ostream& out, bool is_terminal, const ProgressSettings& 
 }
 
 void Progress::update(uint64_t samples_done, uint64_t rays_done) {
-    if (m_finished) return;
+    if (m_settings.quiet || m_finished) return;
     double now = m_clock();
     double elapsed = now - m_start;
     // On a terminal: redraw the bar in place, at most every redraw_interval.

@@ -57,7 +57,7 @@ uint32_t render_samples(Wavefront& wavefront, const Options& options, const Rend
                         double start) {
     ProgressSettings ps;
     ps.pixels = uint64_t(settings.width) * settings.height;
-    ps.spp = options.spp;
+    ps.spp = (options.spp_given || !options.time) ? options.spp : 0;
     ps.time_limit = options.time.value_or(0.0);
     ps.quiet = options.quiet;
     Progress progress(std::cerr, stderr_is_terminal(), ps);

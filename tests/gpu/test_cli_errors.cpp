@@ -1,0 +1,91 @@
+// Bad input at the command line, as a user meets it: one line on stderr, a non-zero exit, and
+// no output file. And the accepted-with-a-warning cases.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "support/gltf_writer.h"
+#include "support/run_vkskel.h"
+
+namespace vkskel::test {
+namespace {
+
+std::string cornell() { return std::string(VKSKEL_SCENES_DIR) + "/cornell-box.gltf"; }
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Runs vkskel with `args` writing to out.exr in `dir`, expects the refusal.
+void expect_refused(const TempDir& dir, const std::string& args, const std::string& mention) {
+    std::string out = dir.file("out.exr");
+    RunResult run = run_vkskel(args + " --out " + out + " --spp 1 --width 8 --quiet");
+    EXPECT_NE(run.exit_code, 0) << args;
+    EXPECT_EQ(line_count(run.stderr_text), 1) << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(mention), std::string::npos) << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "partial output left by: " << args;
+}
+
+TEST(CliErrors, MissingScene) {
+    TempDir dir;
+    expect_refused(dir, "--scene " + dir.file("nope.gltf"), "nope.gltf");
+}
+
+TEST(CliErrors, EmptyFile) {
+    TempDir dir;
+    write_text(dir.file("empty.gltf"), "");
+    expect_refused(dir, "--scene " + dir.file("empty.gltf"), "empty.gltf");
+}
+
+TEST(CliErrors, MalformedJson) {
+    TempDir dir;
+    write_text(dir.file("bad.gltf"), "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [");
+    expect_refused(dir, "--scene " + dir.file("bad.gltf"), "bad.gltf");
+}
+
+TEST(CliErrors, TruncatedGlb) {
+    TempDir dir;
+    write_text(dir.file("bad.glb"), std::string("glTF\x02\0\0\0\xff\xff\0\0", 12));
+    expect_refused(dir, "--scene " + dir.file("bad.glb"), "bad.glb");
+}
+
+TEST(CliErrors, AbsurdSizes) {
+    TempDir dir;
+    expect_refused(dir, "--scene " + cornell() + " --height 100000", "height");
+    expect_refused(dir, "--scene " + cornell() + " --spp 0", "spp");
+}
+
+TEST(CliErrors, UnknownOptionAndBadDevice) {
+    TempDir dir;
+    expect_refused(dir, "--scene " + cornell() + " --frobnicate", "frobnicate");
+    expect_refused(dir, "--scene " + cornell() + " --device 99", "device");
+}
+
+TEST(CliErrors, UnsupportedOutputExtension) {
+    TempDir dir;
+    RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file("x.bmp") + " --spp 1 --width 8");
+    EXPECT_NE(run.exit_code, 0);
+    EXPECT_EQ(line_count(run.stderr_text), 1) << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("x.bmp")));
+}
+
+TEST(CliWarnings, NoLightRendersBlackWithOneWarning) {
+    TempDir dir;
+    TestScene scene;
+    int grey = scene.material({});
+    scene.quad(grey, {-1, -1, -2}, {1, -1, -2}, {1, 1, -2}, {-1, 1, -2});
+    scene.write(dir.file("dark.gltf"));
+    RunResult run = run_vkskel("--scene " + dir.file("dark.gltf") + " --out " + dir.file("dark.exr") +
+                               " --spp 1 --width 8 --quiet --sampling brdf");
+    EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+    EXPECT_EQ(line_count(run.stderr_text), 1) << run.stderr_text;
+    EXPECT_TRUE(std::filesystem::exists(dir.file("dark.exr")));
+}
+
+TEST(Cli, ListDevicesNamesOne) {
+    RunResult run = run_vkskel("--list-devices", false);
+    EXPECT_EQ(run.exit_code, 0);
+    EXPECT_NE(run.stdout_text.find("0: "), std::string::npos) << run.stdout_text;
+}
+
+}  // namespace
+}  // namespace vkskel::test
