@@ -165,7 +165,7 @@ def room_shell(interior_boxes, thickness, material_of):
                     # The face lies between cell and other; it faces away from the wall cell.
                     sign = 1.0 if ka == 1 else -1.0
                     inner = 2 in (ka, kb)
-                    ref = cell if cx >= 0 and cy >= 0 and cz >= 0 else tuple(other)
+                    ref = cell  # cell and other share their i, j extents
                     i, j = (k + 1) % 3, (k + 2) % 3
                     corner = [0.0, 0.0, 0.0]
                     corner[k] = coords[k][cell[k] + 1]

@@ -64,6 +64,10 @@ public:
         for (auto& bucket : m_buckets) bucket.resize(threads);
     }
 
+    // Whether X is the closure of its cubes (as Φ(V)⁻ is, with any W): then only squares can
+    // be free at the start. Set false for other complexes.
+    void assume_pure(bool pure) { m_pure = pure; }
+
     // Runs at most max_layers iterations; the grid is collapsed in place.
     CollapseReport run(uint32_t max_layers) {
         CollapseReport report;
@@ -90,31 +94,65 @@ private:
         return (s & cell::present) && !(s & cell::protect) && !m_policy.may_not_remove(g);
     }
 
-    // Every cell of X with exactly one coface starts on the candidate list.
+    // The free pairs of X start on the candidate list. In Φ(V)⁻ (pure: every cell is a face
+    // of a cube) only squares can be free at first: an edge has two squares of any cube
+    // around it, a vertex three edges; so only squares, two coface reads each, are looked at.
     void seed_candidates() {
-        m_grid.for_each_cell(m_pool, [&](int thread, uint32_t i, glm::ivec3) {
-            const uint8_t s = m_grid.state(i);
-            if ((s & cell::type_mask) == cell::type_mask || !removable(i, s)) return;
-            int slot;
-            if (m_grid.present_cofaces(i, &slot) == 1) m_next[thread].push_back(i);
+        if (!m_pure) {
+            m_grid.for_each_cell(m_pool, [&](int thread, uint32_t i, glm::ivec3) {
+                const uint8_t s = m_grid.state(i);
+                int slot;
+                if (removable(i, s) && m_grid.present_cofaces(i, &slot) == 1) push_next(thread, i, slot);
+            });
+            return;
+        }
+        const glm::ivec3 k = m_grid.khalimsky_dims();
+        m_pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int thread, size_t begin, size_t end) {
+            for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
+                for (int b = 0; b < k.y; ++b) {
+                    // Squares of this row: even a when b and c are odd, else odd a (none
+                    // when both are even); their cofaces lie along the one even axis.
+                    if (!(b & 1) && !(c & 1)) continue;
+                    const int first = (b & 1) && (c & 1) ? 0 : 1;
+                    const int64_t o = first == 0 ? m_grid.stride(0) : (b & 1 ? m_grid.stride(2) : m_grid.stride(1));
+                    const uint8_t* state = m_grid.data();
+                    for (uint32_t i = m_grid.index({first, b, c}), last = m_grid.index({k.x - 1, b, c}); i <= last; i += 2) {
+                        const uint8_t s = state[i];
+                        if (!(s & cell::present)) continue;
+                        const bool lo = state[i - o] & cell::present, hi = state[i + o] & cell::present;
+                        if (lo == hi || !removable(i, s)) continue;
+                        m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
+                    }
+                }
+            }
         });
     }
 
-    // The iteration's free pairs: into the buckets of their steps, their f into Border.
+    void push_next(int thread, uint32_t g, int slot) {
+        const CellNeighbours& table = m_grid.neighbours(m_grid.load(g));
+        m_next[thread].push_back({g, static_cast<uint32_t>(g + table.cofaces[slot])});
+    }
+
+    // The step of a pair from the index delta f - g and dim f.
+    int step_of_pair(const FreePair& p) const {
+        const int64_t delta = static_cast<int64_t>(p.f) - static_cast<int64_t>(p.g);
+        const int64_t size = delta < 0 ? -delta : delta;
+        const int axis = size == m_grid.stride(0) ? 0 : (size == m_grid.stride(1) ? 1 : 2);
+        return step_index(axis, delta > 0 ? 1 : 0, m_grid.dimension(p.f));
+    }
+
+    // The iteration's free pairs: a candidate pair is still free when its f is present (cofaces
+    // only ever go); into the buckets of their steps, their f into Border.
     size_t scan_candidates() {
-        flatten(m_next, m_work_cells);
-        m_pool.for_chunks(m_work_cells.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
+        flatten(m_next, m_work_pairs);
+        m_pool.for_chunks(m_work_pairs.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
             for (size_t n = begin; n < end; ++n) {
-                const uint32_t g = m_work_cells[n];
-                const uint8_t s = m_grid.load(g);
-                m_grid.atomic(g).store(s & ~cell::queued, std::memory_order_relaxed);
-                if (!removable(g, s)) continue;
-                int slot;
-                if (m_grid.present_cofaces(g, &slot) != 1) continue;
-                const CellNeighbours& table = m_grid.neighbours(s);
-                const uint32_t f = static_cast<uint32_t>(g + table.cofaces[slot]);
-                m_buckets[step_of(table, slot)][thread].push_back({g, f});
-                m_border[thread].push_back(f);
+                const FreePair p = m_work_pairs[n];
+                const uint8_t s = m_grid.load(p.g);
+                m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
+                if (!removable(p.g, s) || !(m_grid.load(p.f) & cell::present)) continue;
+                m_buckets[step_of_pair(p)][thread].push_back(p);
+                m_border[thread].push_back(p.f);
             }
         });
         size_t pairs = 0;
@@ -204,19 +242,19 @@ private:
             const int count = m_grid.present_cofaces(h, &slot);
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || m_policy.may_not_remove(h) || !try_queue(h, concurrent)) continue;
-            m_next[thread].push_back(h);
             // Freed within the iteration: it may still go now, in a later step, if f is in L.
             const CellNeighbours& h_table = m_grid.neighbours(s);
             const int h_step = step_of(h_table, slot);
-            const uint32_t f = static_cast<uint32_t>(h + h_table.cofaces[slot]);
-            if (h_step > step && in_l(f)) m_buckets[h_step][thread].push_back({h, f});
+            const FreePair pair{h, static_cast<uint32_t>(h + h_table.cofaces[slot])};
+            m_next[thread].push_back(pair);
+            if (h_step > step && in_l(pair.f)) m_buckets[h_step][thread].push_back(pair);
         }
     }
 
     // Clears the queued marks left on the candidate list when the run stops early.
     void clear_queue() {
         for (auto& list : m_next) {
-            for (uint32_t h : list) m_grid.data()[h] &= static_cast<uint8_t>(~cell::queued);
+            for (const FreePair& p : list) m_grid.data()[p.g] &= static_cast<uint8_t>(~cell::queued);
             list.clear();
         }
     }
@@ -234,10 +272,10 @@ private:
     Policy& m_policy;
     WorkerPool& m_pool;
     size_t m_parallel_min;
-    std::vector<std::vector<uint32_t>> m_next;    // per thread: candidates for the next scan
+    bool m_pure = true;
+    std::vector<std::vector<FreePair>> m_next;    // per thread: candidate pairs for the next scan
     std::vector<std::vector<uint32_t>> m_border;  // per thread: Border(X) of this iteration
     std::array<std::vector<std::vector<FreePair>>, k_step_count> m_buckets;  // per step, thread
-    std::vector<uint32_t> m_work_cells;
     std::vector<FreePair> m_work_pairs;
 };
 

@@ -101,10 +101,12 @@ private:
 bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
                 uint32_t edge, glm::ivec3 k, Loc1Rule rule) {
     const uint16_t death = dates.death(edge);
-    // Edges that never die (tunnel loops, cavity surfaces) always qualify.
+    // Edges that never die (tunnel loops, cavity surfaces) always qualify; edges never seen as
+    // a facet (lifespan 0) never do, and need no decenterness.
     if (death == k_never) return true;
     const int birth = dates.birth(grid, edge);
     const int lifespan = death - birth;
+    if (lifespan == 0) return false;
     const int threshold = rule == Loc1Rule::birth ? birth : max_square_lifespan(grid, dates, edge);
     return lifespan > maps.decenter(k) + threshold;
 }

@@ -1,0 +1,32 @@
+#include "host/bvh_trace.h"
+
+#include <chrono>
+
+namespace vkskel {
+
+BvhTracer::BvhTracer(const Device& device, const Bvh& bvh)
+    : m_device(device),
+      m_kernels(device, {"bvh_trace"}, 4, sizeof(shared::BvhTracePush)),
+      m_nodes(make_buffer(device, bvh.nodes)),
+      m_triangles(make_buffer(device, bvh.triangles)) {}
+
+std::vector<shared::BvhHit> BvhTracer::trace(const std::vector<shared::BvhRay>& rays) {
+    Buffer ray_buffer = make_buffer(m_device, rays);
+    Buffer hit_buffer(m_device, rays.size() * sizeof(shared::BvhHit));
+    m_kernels.bind_buffers({m_nodes.handle(), m_triangles.handle(), ray_buffer.handle(), hit_buffer.handle()});
+    shared::BvhTracePush push{uint32_t(rays.size())};
+    auto start = std::chrono::steady_clock::now();
+    m_device.submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.bindPipeline(vk::PipelineBindPoint::eCompute, m_kernels.pipeline("bvh_trace"));
+        cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(), {});
+        cmd.pushConstants<shared::BvhTracePush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+        cmd.dispatch((push.ray_count + shared::BVH_TRACE_WORKGROUP_SIZE - 1) / shared::BVH_TRACE_WORKGROUP_SIZE, 1, 1);
+        vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {},
+                            to_host, {}, {});
+    });
+    m_last_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return hit_buffer.download<shared::BvhHit>(m_device, rays.size());
+}
+
+}  // namespace vkskel

@@ -1,0 +1,29 @@
+#pragma once
+// Batches of rays traced through the BVH on the device by the bvh_trace kernel: what the GPU
+// hit test and the traversal benchmark use.
+#include <vector>
+
+#include "host/buffer.h"
+#include "host/bvh.h"
+#include "host/pipeline.h"
+
+namespace vkskel {
+
+class BvhTracer {
+public:
+    BvhTracer(const Device& device, const Bvh& bvh);
+
+    // The closest hit of every ray, in order (triangle INVALID_INDEX for a miss).
+    std::vector<shared::BvhHit> trace(const std::vector<shared::BvhRay>& rays);
+
+    // Seconds the device spent on the last trace (submission to fence), for benchmarks.
+    double last_seconds() const { return m_last_seconds; }
+
+private:
+    const Device& m_device;
+    Kernels m_kernels;
+    Buffer m_nodes, m_triangles;
+    double m_last_seconds = 0;
+};
+
+}  // namespace vkskel

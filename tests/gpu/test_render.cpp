@@ -1,0 +1,98 @@
+// The renderer end to end: the sample models load and render cleanly (validation layers on),
+// the files record what the run did, --time stops a render, SIGINT writes the image so far.
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "host/output_exr.h"
+#include "support/run_vkskel.h"
+
+namespace vkskel::test {
+namespace {
+
+std::string cornell() { return std::string(VKSKEL_SCENES_DIR) + "/cornell-box.gltf"; }
+
+class SampleModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SampleModel, RendersCleanly) {
+    std::string path = std::string(VKSKEL_SAMPLES_DIR) + "/" + GetParam();
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "sample models not found at " << path;
+    TempDir dir;
+    RunResult run = run_vkskel("--scene " + path + " --out " + dir.file("out.exr") +
+                               " --width 32 --spp 2 --quiet --sampling brdf");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    ImageMetadata meta;
+    Image image = read_exr(dir.file("out.exr"), &meta);
+    EXPECT_EQ(meta.spp, 2u);
+    EXPECT_EQ(image.width, 32u);
+    // Only the "no emitter and no light" warning may appear, for the models without lights.
+    EXPECT_LE(line_count(run.stderr_text), 1) << run.stderr_text;
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, SampleModel,
+                         ::testing::Values("Triangle.gltf", "TriangleWithoutIndices.gltf",
+                                           "SimpleMeshes.gltf", "Box.gltf", "BoxInterleaved.glb",
+                                           "CornellBox.glb"));
+
+TEST(Render, ExrAndStatsRecordTheRun) {
+    TempDir dir;
+    RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file("c.exr") + " --stats " +
+                               dir.file("s.json") + " --width 16 --spp 3 --seed 5 --quiet --sampling brdf");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    ImageMetadata meta;
+    Image image = read_exr(dir.file("c.exr"), &meta);
+    EXPECT_EQ(meta.spp, 3u);
+    EXPECT_EQ(meta.seed, 5u);
+    EXPECT_EQ(meta.sampling, "brdf");
+    EXPECT_FALSE(image.albedo.empty() || image.normal.empty() || image.depth.empty());
+    auto stats = nlohmann::json::parse(std::ifstream(dir.file("s.json")));
+    EXPECT_EQ(stats["spp"], 3);
+    EXPECT_GT(stats["rays"]["extension"].get<double>(), 16 * 16 * 3 - 1);
+    EXPECT_GT(stats["rays"]["shadow"].get<double>(), 0);
+    for (const char* key : {"load", "bvh", "pipelines", "render", "total"})
+        EXPECT_TRUE(stats["seconds"].contains(key)) << key;
+    EXPECT_TRUE(stats["device"].contains("name"));
+}
+
+TEST(Render, TimeLimitStopsEarly) {
+    TempDir dir;
+    RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file("t.exr") +
+                               " --width 64 --time 1 --quiet --sampling brdf");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    ImageMetadata meta;
+    read_exr(dir.file("t.exr"), &meta);
+    EXPECT_GE(meta.spp, 1u);
+    EXPECT_LT(meta.spp, 100000u);
+}
+
+TEST(Render, InterruptWritesImageSoFar) {
+    TempDir dir;
+    std::string out = dir.file("i.exr");
+    pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        execl(VKSKEL_BINARY, VKSKEL_BINARY, "--scene", cornell().c_str(), "--out", out.c_str(),
+              "--width", "64", "--spp", "100000", "--quiet", "--sampling", "brdf", (char*)nullptr);
+        _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    kill(child, SIGINT);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    ImageMetadata meta;
+    read_exr(out, &meta);
+    EXPECT_GE(meta.spp, 1u);
+    EXPECT_LT(meta.spp, 100000u);
+}
+
+}  // namespace
+}  // namespace vkskel::test
