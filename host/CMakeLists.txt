@@ -22,6 +22,10 @@ vkskel_module(vkskel_bvh bvh.cpp)
 vkskel_module(vkskel_skeleton_command skeleton_command.cpp)
 target_link_libraries(vkskel_skeleton_command PUBLIC vkskel_scene vkskel_skeleton vkskel_output)
 
+# The scene as the kernels read it (pure CPU).
+vkskel_module(vkskel_gpu_scene gpu_scene.cpp)
+target_link_libraries(vkskel_gpu_scene PUBLIC vkskel_bvh)
+
 # Image and statistics output.
 vkskel_module(vkskel_output output_exr.cpp output_png.cpp atomic_file.cpp stats.cpp progress.cpp)
 target_include_directories(vkskel_output PRIVATE /usr/include/stb)
@@ -35,7 +39,8 @@ target_compile_definitions(vkskel_cli PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}
 # Vulkan: device, memory, pipelines, the wavefront renderer.
 vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp film.cpp
               bvh_trace.cpp)
-target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh)
+target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh
+                                           vkskel_gpu_scene)
 
 # A whole headless render: scene -> BVH -> device -> wavefront -> image and stats.
 vkskel_module(vkskel_render render.cpp)

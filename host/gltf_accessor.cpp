@@ -5,6 +5,12 @@
 #include <limits>
 
 #include "host/error.h"
+#include <cstdlib>
+
+static int vkskel_mutant() {
+    static const int m = std::getenv("VKSKEL_MUTANT") ? std::atoi(std::getenv("VKSKEL_MUTANT")) : 0;
+    return m;
+}
 
 namespace vkskel::gltf {
 namespace {
@@ -77,7 +83,7 @@ ViewBytes view_bytes(const tinygltf::Model& model, int index, const std::string&
                     ", which does not exist");
     const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
     uint64_t end = 0;
-    if (!add(view.byteOffset, view.byteLength, end) || end > data.size())
+    if (vkskel_mutant() != 33 && (!add(view.byteOffset, view.byteLength, end) || end > data.size()))
         throw Error(name + " (bytes " + std::to_string(view.byteOffset) + " to " +
                     std::to_string(view.byteOffset) + "+" + std::to_string(view.byteLength) +
                     ") reaches past the end of buffer " + std::to_string(view.buffer) + " (" +
@@ -88,6 +94,7 @@ ViewBytes view_bytes(const tinygltf::Model& model, int index, const std::string&
 // Checks that `count` elements of `element` bytes, `stride` apart from `offset`, fit in `length`.
 bool fits(uint64_t offset, uint64_t count, uint64_t stride, uint64_t element, uint64_t length) {
     if (count == 0) return offset <= length;
+    if (vkskel_mutant() == 31) return offset + (count - 1) * stride + element <= length;
     uint64_t span = 0, end = 0;
     return multiply(count - 1, stride, span) && add(offset, span, end) &&
            add(end, element, end) && end <= length;
@@ -104,7 +111,7 @@ Layout layout(const tinygltf::Model& model, int index, int components, const std
     out.component_type = accessor.componentType;
     out.component_size = component_size(accessor.componentType);
     out.normalized = accessor.normalized;
-    if (out.components != components)
+    if (out.components != components && vkskel_mutant() != 37)
         throw Error(name + " must be " + type_name(components));
     if (out.component_size == 0)
         throw Error(name + " has an invalid componentType " +
@@ -116,10 +123,10 @@ Layout layout(const tinygltf::Model& model, int index, int components, const std
     if (accessor.bufferView < 0) return out;
     const ViewBytes view = view_bytes(model, accessor.bufferView, name);
     if (view.stride != 0) out.stride = view.stride;
-    if (out.stride < element)
+    if (out.stride < element && vkskel_mutant() != 34)
         throw Error(name + ": byteStride " + std::to_string(out.stride) +
                     " is smaller than its element (" + std::to_string(element) + " bytes)");
-    if (!fits(accessor.byteOffset, count, out.stride, element, view.length))
+    if (vkskel_mutant() != 38 && !fits(accessor.byteOffset, count, out.stride, element, view.length))
         throw Error(name + ": " + std::to_string(count) + " elements from byteOffset " +
                     std::to_string(accessor.byteOffset) + " reach past the end of bufferView " +
                     std::to_string(accessor.bufferView) + " (" + std::to_string(view.length) +
@@ -149,7 +156,7 @@ double component(const unsigned char* p, int type, bool normalized) {
         }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             const double v = load(uint16_t());
-            return normalized ? v / 65535.0 : v;
+            return normalized ? v / (vkskel_mutant() == 35 ? 1.0 : 65535.0) : v;
         }
         case TINYGLTF_COMPONENT_TYPE_INT: return load(int32_t());
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load(uint32_t());
@@ -235,7 +242,7 @@ std::vector<T> read(const tinygltf::Model& model, int index, int components,
     budget.take(base.count, sizeof(T) * size_t(components), name);
     std::vector<T> out(base.count * size_t(components));
     decode(base, out.data());
-    if (model.accessors[size_t(index)].sparse.isSparse)
+    if (model.accessors[size_t(index)].sparse.isSparse && vkskel_mutant() != 36)
         apply_sparse(model, index, base, out.data(), name, budget);
     return out;
 }
@@ -244,6 +251,7 @@ std::vector<T> read(const tinygltf::Model& model, int index, int components,
 
 // Accounts for an allocation before it happens.
 void MemoryBudget::take(uint64_t count, uint64_t size, const std::string& what) {
+    if (vkskel_mutant() == 32) return;
     uint64_t bytes = 0, total = 0;
     if (!multiply(count, size, bytes) || !add(m_used, bytes, total) || total > m_limit)
         throw Error(what + " needs " +

@@ -52,9 +52,10 @@ RenderSettings make_settings(const Options& options, const Scene& scene) {
     return settings;
 }
 
-// Samples until the spp is reached, the time is up, or SIGINT; returns the samples taken.
+// Samples until the spp is reached, the time is up, or SIGINT; returns the samples taken and
+// sets when the first one was done.
 uint32_t render_samples(Wavefront& wavefront, const Options& options, const RenderSettings& settings,
-                        double start) {
+                        double start, double& first_sample_done) {
     ProgressSettings ps;
     ps.pixels = uint64_t(settings.width) * settings.height;
     ps.spp = (options.spp_given || !options.time) ? options.spp : 0;
@@ -65,6 +66,7 @@ uint32_t render_samples(Wavefront& wavefront, const Options& options, const Rend
     while (spp < options.spp && !g_interrupted) {
         if (options.time && spp > 0 && since(start) >= *options.time) break;
         wavefront.render_sample(spp++);
+        if (spp == 1) first_sample_done = monotonic_seconds();
         RayCounts rays = wavefront.ray_counts();
         progress.update(spp * ps.pixels, rays.extension + rays.shadow);
     }
@@ -118,7 +120,8 @@ int run_render(const Options& options) {
     double seconds_pipelines = since(t);
 
     t = monotonic_seconds();
-    uint32_t spp = render_samples(wavefront, options, settings, t);
+    double first_sample_done = t;
+    uint32_t spp = render_samples(wavefront, options, settings, t, first_sample_done);
     double seconds_render = since(t);
 
     Image image = wavefront.film().read(device, spp);
@@ -133,6 +136,7 @@ int run_render(const Options& options) {
         RayCounts rays = wavefront.ray_counts();
         stats.rays = rays;
         stats.seconds = {seconds_load, seconds_bvh, {}, {}, {}, seconds_pipelines, seconds_render, since(start)};
+        stats.seconds.first_sample = first_sample_done - start;
         stats.mrays_per_second = double(rays.extension + rays.shadow) / std::max(seconds_render, 1e-9) * 1e-6;
         write_stats(options.stats, stats);
     }

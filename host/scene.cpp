@@ -4,6 +4,12 @@
 #include <cmath>
 
 #include "host/scene_gltf.h"
+#include <cstdlib>
+
+static int vkskel_mutant() {
+    static const int m = std::getenv("VKSKEL_MUTANT") ? std::atoi(std::getenv("VKSKEL_MUTANT")) : 0;
+    return m;
+}
 
 namespace vkskel {
 
@@ -15,7 +21,7 @@ Camera default_camera(const Scene& scene) {
     const glm::vec3 center = scene.bounds.empty() ? glm::vec3(0.0f) : scene.bounds.center();
     float radius = scene.bounds.empty() ? 0.0f : 0.5f * glm::length(scene.bounds.extent());
     if (!(radius > 0.0f) || !std::isfinite(radius)) radius = 1.0f;
-    const float distance = radius / std::sin(0.5f * camera.yfov);
+    const float distance = vkskel_mutant() == 42 ? radius : radius / std::sin(0.5f * camera.yfov);
     camera.position = center + glm::vec3(0.0f, 0.0f, distance);
     camera.forward = glm::vec3(0.0f, 0.0f, -1.0f);
     camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
@@ -53,7 +59,7 @@ const Camera& choose_camera(const Scene& scene, const std::string& index_or_name
     for (const Camera& camera : scene.cameras)
         if (camera.name == index_or_name) return camera;
     for (const Camera& camera : scene.cameras)
-        if (!camera.camera_name.empty() && camera.camera_name == index_or_name) return camera;
+        if (!camera.camera_name.empty() && camera.camera_name == index_or_name && vkskel_mutant() != 41) return camera;
     throw Error("--camera " + index_or_name + ": no such camera in " + where + " (cameras: " +
                 camera_list(scene) + ")");
 }

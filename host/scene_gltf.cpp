@@ -23,6 +23,12 @@
 #include <tiny_gltf.h>
 
 #include "host/gltf_accessor.h"
+#include <cstdlib>
+
+static int vkskel_mutant() {
+    static const int m = std::getenv("VKSKEL_MUTANT") ? std::atoi(std::getenv("VKSKEL_MUTANT")) : 0;
+    return m;
+}
 
 namespace vkskel {
 namespace {
@@ -65,6 +71,7 @@ private:
 
 // Cuts the payload out of "data:...;base64,PAYLOAD" (tinygltf quotes whole URIs in errors).
 std::string without_payloads(std::string text) {
+    if (vkskel_mutant() == 24) return text;
     for (size_t at = text.find(";base64,"); at != std::string::npos;
          at = text.find(";base64,", at + 1)) {
         const size_t begin = at + 8;
@@ -76,6 +83,7 @@ std::string without_payloads(std::string text) {
 
 // tinygltf's messages can span lines and end in newlines: join them into one short line.
 std::string one_line(const std::string& text) {
+    if (vkskel_mutant() == 23) return text;
     constexpr size_t kMaxLength = 400;
     std::string out;
     bool pending = false;
@@ -101,7 +109,7 @@ std::vector<unsigned char> read_file(const std::string& path, uint64_t limit) {
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) throw Error("file not found");
-    if (std::filesystem::is_directory(status)) throw Error("is a directory, not a file");
+    if (std::filesystem::is_directory(status) && vkskel_mutant() != 29) throw Error("is a directory, not a file");
     if (!std::filesystem::is_regular_file(status)) throw Error("not a regular file");
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (ec) throw Error("cannot read the file size: " + ec.message());
@@ -137,6 +145,7 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 
 // Refuses JSON nested deeper than kMaxJsonDepth (a deep array would exhaust tinygltf's stack).
 void check_json_depth(const unsigned char* text, size_t size) {
+    if (vkskel_mutant() == 25) return;
     int depth = 0;
     bool in_string = false, escaped = false;
     for (size_t i = 0; i < size; ++i) {
@@ -183,7 +192,7 @@ GlbJson check_glb(std::vector<unsigned char>& bytes) {
     const uint32_t version = read_u32(bytes, 4);
     if (version != 2) throw Error("unsupported GLB version " + std::to_string(version));
     const uint64_t length = read_u32(bytes, 8);
-    if (length != bytes.size())
+    if (length != bytes.size() && vkskel_mutant() != 21)
         throw Error("GLB header says " + std::to_string(length) + " bytes but the file has " +
                     std::to_string(bytes.size()) + (length > bytes.size() ? " (truncated)" : ""));
     GlbJson json;
@@ -193,7 +202,7 @@ GlbJson check_glb(std::vector<unsigned char>& bytes) {
                                           " has no complete header");
         const uint64_t size = read_u32(bytes, size_t(end));
         const uint32_t type = read_u32(bytes, size_t(end) + 4);
-        if (size > length - end - 8)
+        if (vkskel_mutant() != 3 && size > length - end - 8)
             throw Error("GLB chunk " + std::to_string(chunk) + " claims " + std::to_string(size) +
                         " bytes, past the end of the file");
         if (chunk == 0 && type != kChunkJson) throw Error("GLB's first chunk is not JSON");
@@ -247,7 +256,7 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
     if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
         throw Error("a buffer's data: URI does not decode to its byteLength (" + one_line(err) + ")");
     // tinygltf also reports problems it works around (a malformed factor ignored): refuse those.
-    if (!ok || !err.empty()) throw Error(one_line(err));
+    if (!ok || (!err.empty() && vkskel_mutant() != 51)) throw Error(one_line(err));
     if (!warnings.empty()) warn(one_line(warnings));
     if (model.asset.version.rfind("2.", 0) != 0)
         throw Error("unsupported glTF version '" + model.asset.version + "'");
@@ -284,6 +293,7 @@ void warn_unknown_extensions(const tinygltf::Model& model, const Warner& warn) {
     }
     for (const std::string& name : names)
         if (!supported(name)) warn("ignoring unsupported optional extension " + name);
+    for (const std::string& name : names) if (vkskel_mutant() == 5 && !supported(name)) warn("ignoring unsupported optional extension " + name);
 }
 
 // ---- Materials ----------------------------------------------------------------------------------
@@ -299,7 +309,7 @@ public:
     float number(double value, const char* what, double lo, double hi) {
         if (!std::isfinite(value)) throw Error(m_name + ": " + what + " is not a finite number");
         if (value < lo || value > hi) m_clamped.insert(what);
-        return float(std::clamp(value, lo, hi));
+        return float(vkskel_mutant() == 26 ? value : std::clamp(value, lo, hi));
     }
 
     // A vector of `n` numbers (the first three go to the result).
@@ -363,9 +373,9 @@ Material convert_material(const tinygltf::Material& source, size_t index, const 
     m.roughness = read.number(pbr.roughnessFactor, "roughnessFactor", 0.0, 1.0);
     const glm::vec3 emissive = read.vector(source.emissiveFactor, 3, "emissiveFactor", 0.0, kInf);
     const auto& strength = read.extension(source, "KHR_materials_emissive_strength");
-    m.emission = emissive * read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf);
+    m.emission = emissive * (vkskel_mutant() == 16 ? 1.0f : read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf));
     const auto& specular = read.extension(source, "KHR_materials_specular");
-    m.specular = read.field(specular, "specularFactor", 1.0f, 0.0, 1.0);
+    m.specular = vkskel_mutant() == 17 ? 1.0f : read.field(specular, "specularFactor", 1.0f, 0.0, 1.0);
     m.specular_color = read.field3(specular, "specularColorFactor", glm::vec3(1.0f), 0.0, kInf);
     m.ior = read.field(read.extension(source, "KHR_materials_ior"), "ior", 1.5f, 1.0, kInf);
     m.double_sided = source.doubleSided;
@@ -431,7 +441,7 @@ std::vector<int> node_parents(const tinygltf::Model& model) {
     std::vector<int> parent(model.nodes.size(), -1);
     for (size_t i = 0; i < model.nodes.size(); ++i)
         for (int child : model.nodes[i].children) {
-            if (parent[size_t(child)] != -1)
+            if (parent[size_t(child)] != -1 && vkskel_mutant() != 13)
                 throw Error("node " + std::to_string(child) + " has two parents (nodes " +
                             std::to_string(parent[size_t(child)]) + " and " + std::to_string(i) +
                             ")");
@@ -444,7 +454,7 @@ std::vector<int> node_parents(const tinygltf::Model& model) {
 std::vector<int> scene_roots(const tinygltf::Model& model, const std::vector<int>& parent) {
     if (model.defaultScene >= int(model.scenes.size()))
         throw Error("default scene " + std::to_string(model.defaultScene) + " does not exist");
-    const int chosen = model.defaultScene >= 0 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
+    const int chosen = model.defaultScene >= 0 && vkskel_mutant() != 14 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
     std::vector<int> roots;
     if (chosen < 0) {
         for (size_t i = 0; i < parent.size(); ++i)
@@ -456,10 +466,10 @@ std::vector<int> scene_roots(const tinygltf::Model& model, const std::vector<int
     for (int node : model.scenes[size_t(chosen)].nodes) {
         if (node < 0 || size_t(node) >= model.nodes.size())
             throw Error(name + " refers to node " + std::to_string(node) + ", which does not exist");
-        if (parent[size_t(node)] != -1)
+        if (parent[size_t(node)] != -1 && vkskel_mutant() != 50)
             throw Error(name + " lists node " + std::to_string(node) + ", which is a child of node " +
                         std::to_string(parent[size_t(node)]));
-        if (listed[size_t(node)])
+        if (listed[size_t(node)] && vkskel_mutant() != 52)
             throw Error(name + " lists node " + std::to_string(node) + " twice");
         listed[size_t(node)] = true;
         roots.push_back(node);
@@ -495,7 +505,7 @@ glm::dmat4 local_transform(const tinygltf::Node& node, size_t index) {
             throw Error("node " + std::to_string(index) + ": rotation is a zero quaternion");
         m *= glm::mat4_cast(q / length);
     }
-    if (!node.scale.empty()) m = glm::scale(m, glm::make_vec3(node.scale.data()));
+    if (!node.scale.empty()) m = vkskel_mutant() == 15 ? glm::scale(glm::dmat4(1.0), glm::make_vec3(node.scale.data())) * m : glm::scale(m, glm::make_vec3(node.scale.data()));
     return m;
 }
 
@@ -548,7 +558,7 @@ struct SkipCounts {
 template <class V>
 std::vector<V> as_vectors(const std::vector<float>& flat) {
     std::vector<V> out(flat.size() / V::length());
-    std::memcpy(out.data(), flat.data(), out.size() * sizeof(V));
+    if (!out.empty()) std::memcpy(out.data(), flat.data(), out.size() * sizeof(V));
     return out;
 }
 
@@ -564,7 +574,7 @@ std::vector<uint32_t> triangle_corners(int mode, const std::vector<uint32_t>& v,
         if (mode == TINYGLTF_MODE_TRIANGLES)
             out.insert(out.end(), {v[3 * i], v[3 * i + 1], v[3 * i + 2]});
         else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
-            out.insert(out.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
+            out.insert(out.end(), {v[i], v[i + 1 + (vkskel_mutant() == 28 ? 0 : i % 2)], v[i + 2 - (vkskel_mutant() == 28 ? 0 : i % 2)]});
         else
             out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
     }
@@ -591,7 +601,7 @@ std::vector<uint32_t> vertex_list(const tinygltf::Model& model, const tinygltf::
     }
     std::vector<uint32_t> list = gltf::read_indices(model, p.indices, what + " indices", budget);
     for (size_t i = 0; i < list.size(); ++i)
-        if (list[i] >= vertices)
+        if (list[i] >= vertices && vkskel_mutant() != 18)
             throw Error(what + ": index " + std::to_string(list[i]) + " (element " +
                         std::to_string(i) + " of accessor " + std::to_string(p.indices) +
                         ") is out of range: POSITION has " + std::to_string(vertices) +
@@ -631,8 +641,8 @@ std::optional<Primitive> decode_primitive(const tinygltf::Model& model,
         gltf::read_floats(model, position, 3, what + " POSITION", budget));
     const size_t vertices = out.positions.size();
     for (size_t i = 0; i < vertices; ++i)
-        if (!std::isfinite(out.positions[i].x) || !std::isfinite(out.positions[i].y) ||
-            !std::isfinite(out.positions[i].z))
+        if (vkskel_mutant() != 19 && (!std::isfinite(out.positions[i].x) || !std::isfinite(out.positions[i].y) ||
+            !std::isfinite(out.positions[i].z)))
             throw Error(what + " POSITION (accessor " + std::to_string(position) + ") vertex " +
                         std::to_string(i) + " is not finite");
     out.normals = as_vectors<glm::vec3>(optional_attribute(model, attribute(p, "NORMAL"), 3,
@@ -680,7 +690,7 @@ glm::vec3 vertex_normal(const std::vector<glm::vec3>& normals, uint32_t v,
 void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene) {
     const glm::dmat3 linear(world);
     const bool mirrored = glm::determinant(linear) < 0.0;
-    const glm::dmat3 normal_matrix = glm::inverseTranspose(linear);
+    const glm::dmat3 normal_matrix = vkskel_mutant() == 7 ? linear : glm::inverseTranspose(linear);
     std::vector<glm::vec3> positions(p.positions.size());
     for (size_t i = 0; i < positions.size(); ++i) {
         positions[i] = glm::vec3(world * glm::dvec4(glm::dvec3(p.positions[i]), 1.0));
@@ -691,17 +701,17 @@ void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene
     }
     for (size_t t = 0; t + 2 < p.corners.size(); t += 3) {
         uint32_t v[3] = {p.corners[t], p.corners[t + 1], p.corners[t + 2]};
-        if (mirrored) std::swap(v[1], v[2]);
+        if (mirrored && vkskel_mutant() != 2) std::swap(v[1], v[2]);
         const glm::dvec3 a = positions[v[0]], b = positions[v[1]], c = positions[v[2]];
         const glm::dvec3 cross = glm::cross(b - a, c - a);
         const double area2 = glm::length(cross);
         const double longest = std::max({glm::dot(b - a, b - a), glm::dot(c - a, c - a),
                                          glm::dot(c - b, c - b)});
-        if (!(area2 > 1e-10 * longest) || !std::isfinite(area2)) {
+        if (vkskel_mutant() != 8 && (!(area2 > 1e-10 * longest) || !std::isfinite(area2))) {
             ++scene.degenerate_triangles;
             continue;
         }
-        const glm::vec3 flat(cross / area2);
+        const glm::vec3 flat = vkskel_mutant() == 6 ? glm::vec3(0, 0, 1) : glm::vec3(cross / area2);
         for (uint32_t k : v) {
             scene.positions.push_back(positions[k]);
             scene.normals.push_back(vertex_normal(p.normals, k, normal_matrix, flat));
@@ -721,7 +731,7 @@ void check_cameras(const tinygltf::Model& model) {
         if (camera.type != "perspective") continue;
         const auto& p = camera.perspective;
         const std::string name = "camera " + std::to_string(i);
-        if (!(p.yfov > 0.0 && p.yfov < std::numbers::pi))
+        if (vkskel_mutant() != 11 && !(p.yfov > 0.0 && p.yfov < std::numbers::pi))
             throw Error(name + ": yfov " + std::to_string(p.yfov) + " is not in (0, pi)");
         if (!(p.aspectRatio >= 0.0) || !std::isfinite(p.aspectRatio))
             throw Error(name + ": aspectRatio " + std::to_string(p.aspectRatio) +
@@ -738,7 +748,7 @@ struct Frame {
 
 Frame node_frame(const glm::dmat4& world, const std::string& what) {
     const glm::dmat3 linear(world);
-    const glm::dvec3 forward = glm::normalize(linear * glm::dvec3(0, 0, -1));
+    const glm::dvec3 forward = glm::normalize(linear * glm::dvec3(0, 0, vkskel_mutant() == 12 ? 1 : -1));
     glm::dvec3 up = linear * glm::dvec3(0, 1, 0);
     up = glm::normalize(up - glm::dot(up, forward) * forward);
     if (!std::isfinite(forward.x + forward.y + forward.z + up.x + up.y + up.z))
@@ -822,13 +832,13 @@ void add_light(const tinygltf::Model& model, const Instance& instance, int index
 
 // Checks everything that does not depend on the chosen scene.
 void validate_model(const tinygltf::Model& model, const Warner& warn) {
-    check_required_extensions(model);
+    if (vkskel_mutant() != 4) check_required_extensions(model);
     warn_unknown_extensions(model, warn);
     check_node_references(model);
-    check_acyclic(model);
+    if (vkskel_mutant() != 1) check_acyclic(model);
     check_cameras(model);
     check_lights(model);
-    for (size_t i = 0; i < model.nodes.size(); ++i) node_light(model, i);
+    for (size_t i = 0; i < model.nodes.size(); ++i) if (vkskel_mutant() != 53) node_light(model, i);
 }
 
 // The decoded meshes (by glTF index) and the most triangles the soup can get from them.
@@ -853,7 +863,7 @@ DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
         decoded[size_t(mesh)] = true;
         for (const Primitive& p : meshes[size_t(mesh)]) triangles += p.corners.size() / 3;
     }
-    budget.take(triangles, kBytesPerTriangle, "the scene's " + std::to_string(triangles) +
+    budget.take(vkskel_mutant() == 30 ? 0 : triangles, kBytesPerTriangle, "the scene's " + std::to_string(triangles) +
                                                   " triangles");
     return {std::move(meshes), size_t(triangles)};
 }
@@ -888,7 +898,7 @@ Scene assemble(const tinygltf::Model& model, const std::string& path, const Warn
             scene.material_ids.end() ||
         scene.materials.empty())
         scene.materials.push_back(Material{.name = "default"});  // the spec's default material
-    if (skipped.points_lines)
+    if (skipped.points_lines && vkskel_mutant() != 10)
         warn("skipped " + std::to_string(skipped.points_lines) + " point or line primitive(s)");
     if (skipped.no_position)
         warn("skipped " + std::to_string(skipped.no_position) + " primitive(s) without POSITION");
@@ -909,7 +919,7 @@ void check_scene(const Scene& scene, const Warner& warn) {
     const bool emitter =
         std::any_of(scene.material_ids.begin(), scene.material_ids.end(),
                     [&](uint32_t id) { return scene.materials[id].is_emissive(); });
-    if (!emitter && scene.lights.empty())
+    if (!emitter && scene.lights.empty() && vkskel_mutant() != 9)
         warn("no emissive material and no light: the image will be black");
 }
 

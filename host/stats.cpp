@@ -25,6 +25,7 @@ Json seconds_json(const StageSeconds& s) {
     put(json, "importance", s.importance);
     put(json, "pipelines", s.pipelines);
     put(json, "render", s.render);
+    put(json, "first_sample", s.first_sample);
     put(json, "total", s.total);
     return json;
 }

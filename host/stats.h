@@ -16,6 +16,7 @@ struct DeviceStats {
 // Wall seconds per stage.
 struct StageSeconds {
     std::optional<double> load, bvh, voxelize, skeleton, importance, pipelines, render, total;
+    std::optional<double> first_sample;  // from start to the end of the first sample
 };
 
 // Rays traced, by kind.

@@ -1,23 +1,9 @@
 #pragma once
-// The scene in the form the kernels read: materials, per-triangle shading data in BVH order,
-// emissive triangles with their power-proportional choice probabilities; and its upload.
-#include <vector>
-
-#include "host/bvh.h"
+// The upload of the GPU scene and the BVH into device buffers.
 #include "host/buffer.h"
-#include "host/scene.h"
-#include "shared/scene_types.h"
+#include "host/gpu_scene.h"
 
 namespace vkskel {
-
-struct GpuScene {
-    std::vector<shared::Material> materials;
-    std::vector<shared::TriangleShading> shading;  // BVH triangle order
-    std::vector<shared::EmissiveTriangle> lights;  // p1.w = choice probability, radiance.w = CDF
-};
-
-// Builds the GPU arrays (pure CPU work, tested without a device).
-GpuScene build_gpu_scene(const Scene& scene, const Bvh& bvh);
 
 struct SceneBuffers {
     Buffer bvh_nodes, bvh_triangles, shading, materials, lights;

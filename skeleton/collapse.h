@@ -202,6 +202,7 @@ private:
         flatten(m_buckets[step], m_work_pairs);
         if (m_work_pairs.empty()) return 0;
         const bool concurrent = m_work_pairs.size() >= m_parallel_min && m_pool.size() > 1;
+        const int f_dimension = 3 - step % 3;
         const size_t min_parallel = concurrent ? 0 : m_work_pairs.size() + 1;
         // Phase 1: a pair whose f is still present is still free (cofaces only go away).
         std::array<uint64_t, 64> removed{};
@@ -223,8 +224,11 @@ private:
             for (size_t n = begin; n < end; ++n) {
                 const FreePair& p = m_work_pairs[n];
                 if (p.f == k_invalid) continue;
-                visit_faces(p.f, step, k, thread, concurrent);
-                visit_faces(p.g, step, k, thread, concurrent);
+                switch (f_dimension) {
+                    case 3: visit_pair<3>(p, step, k, thread, concurrent); break;
+                    case 2: visit_pair<2>(p, step, k, thread, concurrent); break;
+                    default: visit_pair<1>(p, step, k, thread, concurrent); break;
+                }
             }
         });
         uint64_t total = 0;
@@ -232,18 +236,32 @@ private:
         return total;
     }
 
+    // Phase 2 for one removed pair whose f has dimension D: the faces of f and of g.
+    template <int D>
+    void visit_pair(const FreePair& p, int step, uint32_t k, int thread, bool concurrent) {
+        visit_faces<D>(p.f, step, k, thread, concurrent);
+        if constexpr (D > 1) visit_faces<D - 1>(p.g, step, k, thread, concurrent);
+    }
+
+    // The faces h of a removed cell of dimension D (2D of them, each with 2(4 - D) cofaces):
+    // a face left with one coface is a new candidate pair, with none a new facet.
+    template <int D>
     void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread, bool concurrent) {
+        constexpr int faces = 2 * D, cofaces = 2 * (4 - D);
         const CellNeighbours& table = m_grid.neighbours(m_grid.load(cell_index));
-        for (int n = 0; n < table.face_count; ++n) {
+        for (int n = 0; n < faces; ++n) {
             const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
             const uint8_t s = m_grid.load(h);
             if (!(s & cell::present) || (s & cell::protect)) continue;
-            int slot = 0;
-            const int count = m_grid.present_cofaces(h, &slot);
+            const CellNeighbours& h_table = m_grid.neighbours(s);
+            // Count the present cofaces, stopping at two (then h is neither free nor a facet).
+            int count = 0, slot = 0;
+            for (int c = 0; c < cofaces && count < 2; ++c) {
+                if (m_grid.load(static_cast<uint32_t>(h + h_table.cofaces[c])) & cell::present) ++count, slot = c;
+            }
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || m_policy.may_not_remove(h) || !try_queue(h, concurrent)) continue;
             // Freed within the iteration: it may still go now, in a later step, if f is in L.
-            const CellNeighbours& h_table = m_grid.neighbours(s);
             const int h_step = step_of(h_table, slot);
             const FreePair pair{h, static_cast<uint32_t>(h + h_table.cofaces[slot])};
             m_next[thread].push_back(pair);

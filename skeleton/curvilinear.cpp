@@ -111,24 +111,63 @@ bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps&
     return lifespan > maps.decenter(k) + threshold;
 }
 
-uint64_t protect_loc1(CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
-                      Loc1Rule rule, WorkerPool& pool) {
-    // Find the edges in parallel, then protect them (vertices are shared) on one thread.
+std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
+                                 const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool) {
     std::vector<std::vector<uint32_t>> kept(static_cast<size_t>(pool.size()));
     grid.for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3 k) {
-        const uint8_t s = grid.state(i);
-        if (!(s & cell::present) || cell::dimension_of_type(cell::type(s)) != 1) return;
+        if (!dates.in_x(i) || cell::dimension_of_type(cell::type(grid.state(i))) != 1) return;
         if (keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
     });
-    uint64_t count = 0;
-    for (const auto& list : kept) {
-        for (uint32_t edge : list) protect_edge(grid, edge);
-        count += list.size();
-    }
-    return count;
+    // Threads own increasing z ranges: the concatenation is sorted.
+    std::vector<uint32_t> edges;
+    for (const auto& list : kept) edges.insert(edges.end(), list.begin(), list.end());
+    return edges;
 }
 
-CollapseReport thin_to_curves(CellGrid& grid, WorkerPool& pool) {
+uint32_t first_w_free_iteration(const CellGrid& grid, const DeathMap& dates,
+                                const std::vector<uint32_t>& edges) {
+    // For one cell: the iteration its coface count drops to one (0 if it starts there).
+    auto freed_at = [&](uint32_t cell_index) -> uint32_t {
+        const CellNeighbours& table = grid.neighbours(grid.state(cell_index));
+        uint32_t latest = 0, second = 0;
+        int in_x = 0;
+        for (int n = 0; n < table.coface_count; ++n) {
+            const uint32_t c = static_cast<uint32_t>(cell_index + table.cofaces[n]);
+            if (!dates.in_x(c)) continue;
+            ++in_x;
+            const uint32_t d = dates.death(c) == k_never ? k_unbounded_layers : dates.death(c);
+            if (d > latest) second = latest, latest = d;
+            else if (d > second) second = d;
+        }
+        return in_x < 2 ? 0 : second;
+    };
+    uint32_t first = k_unbounded_layers;
+    for (uint32_t edge : edges) {
+        first = std::min(first, freed_at(edge));
+        const CellNeighbours& table = grid.neighbours(grid.state(edge));
+        for (int n = 0; n < table.face_count; ++n) first = std::min(first, freed_at(static_cast<uint32_t>(edge + table.faces[n])));
+    }
+    // Freed during iteration t: the runs agree through iteration t - 1; t = 0 means iteration 1.
+    return std::max<uint32_t>(first, 1);
+}
+
+CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
+                              const std::vector<uint32_t>& edges, WorkerPool& pool,
+                              bool shortcut) {
+    // X as the unconstrained run left it after `skip` iterations (skip = ∞: as it ended).
+    const uint32_t first = shortcut ? first_w_free_iteration(grid, dates, edges) : 1;
+    const uint32_t skip = first == k_unbounded_layers ? k_unbounded_layers : first - 1;
+    if (skip != k_unbounded_layers) {
+        uint8_t* state = grid.data();
+        pool.for_chunks(grid.cell_count(), 1 << 20, [&](int, size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                const uint16_t d = dates.death(static_cast<uint32_t>(i));
+                const bool alive = d != k_not_in_x && (d == k_never || d > skip);
+                state[i] = static_cast<uint8_t>((state[i] & cell::type_mask) | (alive ? cell::present : 0));
+            }
+        });
+    }
+    for (uint32_t edge : edges) protect_edge(grid, edge);
     return par_dir_collapse(grid, k_unbounded_layers, pool);
 }
 

@@ -3,6 +3,7 @@
 // lifespan against their decenterness, become W (with their end vertices), and
 // ParDirCollapse(X, W, ∞) thins X to a complex with no cube and the homotopy type of X.
 #include <cstdint>
+#include <vector>
 
 #include "skeleton/collapse.h"
 #include "skeleton/complex.h"
@@ -20,13 +21,24 @@ enum class Loc1Rule {
 bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
                 uint32_t edge, glm::ivec3 k, Loc1Rule rule);
 
-// Sets the protect bit on every LOC₁ edge and both its vertices (W = LOC₁⁻) in grid, whose
-// presence bits must be X. Returns the number of LOC₁ edges.
-uint64_t protect_loc1(CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
-                      Loc1Rule rule, WorkerPool& pool);
+// The LOC₁ edges of X, sorted, from the dates run (grid: X's cell types; its presence bits
+// are not read).
+std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
+                                 const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool);
 
-// Alg. 2 on grid (X with W set): ParDirCollapse(X, W, ∞).
-CollapseReport thin_to_curves(CellGrid& grid, WorkerPool& pool);
+// The first iteration of the unconstrained run in which a cell of W = the edges with their
+// vertices has exactly one coface (its second-latest coface death); k_unbounded_layers when
+// none ever does. Before it, ParDirCollapse(X, W, ·) and ParDirCollapse(X, ∅, ·) remove the
+// same pairs: no pair has its g in W, so Border, L and every G agree.
+uint32_t first_w_free_iteration(const CellGrid& grid, const DeathMap& dates,
+                                const std::vector<uint32_t>& edges);
+
+// Alg. 2: ParDirCollapse(X, W, ∞) with W = the edges and their vertices. grid is X's grid
+// after the dates run. With shortcut, the run starts from the unconstrained run's state after
+// first_w_free_iteration - 1 iterations (the same pairs would go until then); without, from X.
+CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
+                              const std::vector<uint32_t>& edges, WorkerPool& pool,
+                              bool shortcut = true);
 
 // The online mode: one run that protects an edge as soon as its lifespan so far passes the
 // LOC₁ threshold (the threshold uses the current date instead of the final death).

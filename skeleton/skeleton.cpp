@@ -1,6 +1,7 @@
 #include "skeleton/skeleton.h"
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -17,17 +18,23 @@ namespace vkskel::skeleton {
 
 namespace {
 
-// Wall-clock seconds of one stage, added to a StageSeconds field.
+// Wall-clock and process CPU seconds of one stage, added to the matching StageSeconds fields.
 class StageTimer {
 public:
-    explicit StageTimer(double& total) : m_total(total), m_start(std::chrono::steady_clock::now()) {}
-    ~StageTimer() { m_total += std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count(); }
+    StageTimer(Stats& stats, double StageSeconds::*field)
+        : m_stats(stats), m_field(field), m_start(std::chrono::steady_clock::now()), m_cpu_start(std::clock()) {}
+    ~StageTimer() {
+        m_stats.seconds.*m_field += std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+        m_stats.cpu_seconds.*m_field += static_cast<double>(std::clock() - m_cpu_start) / CLOCKS_PER_SEC;
+    }
     StageTimer(const StageTimer&) = delete;
     StageTimer& operator=(const StageTimer&) = delete;
 
 private:
-    double& m_total;
+    Stats& m_stats;
+    double StageSeconds::*m_field;
     std::chrono::steady_clock::time_point m_start;
+    std::clock_t m_cpu_start;
 };
 
 // MemAvailable from /proc/meminfo, or 0 when it cannot be read.
@@ -54,52 +61,51 @@ std::string dims_text(glm::ivec3 d) {
 
 // The stages after the void is known, in place on result.
 void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
-    StageSeconds& t = r.stats.seconds;
     const Loc1Rule rule = options.max_over_squares ? Loc1Rule::max_over_squares : Loc1Rule::birth;
     // Φ(void)⁻ and its Betti numbers.
     {
-        StageTimer timer(t.complex);
+        StageTimer timer(r.stats, &StageSeconds::complex);
         r.complex = CellGrid::from_void(r.grid.dims, r.void_mask, pool);
     }
     if (options.compute_betti) {
-        StageTimer timer(t.betti);
+        StageTimer timer(r.stats, &StageSeconds::betti);
         r.stats.betti_void = betti_numbers(r.complex, pool);
     }
     DistanceMaps maps;
     {
-        StageTimer timer(t.distance);
+        StageTimer timer(r.stats, &StageSeconds::distance);
         maps = compute_distance_maps(r.grid.dims, r.void_mask, pool);
     }
     if (options.online) {
-        StageTimer timer(t.collapse);
+        StageTimer timer(r.stats, &StageSeconds::collapse);
         r.stats.thin_iterations = thin_online(r.complex, maps, rule, pool, &r.stats.loc1_edges).iterations;
     } else {
         // Dates from the unconstrained run, then X back for LOC₁ and the constrained run.
         DeathMap dates;
         {
-            StageTimer timer(t.dates);
+            StageTimer timer(r.stats, &StageSeconds::dates);
             dates = compute_dates(r.complex, pool);
             r.stats.date_iterations = dates.iterations;
         }
+        std::vector<uint32_t> edges;
         {
-            StageTimer timer(t.loc1);
-            restore_from_dates(r.complex, dates, pool);
-            r.stats.loc1_edges = protect_loc1(r.complex, dates, maps, rule, pool);
+            StageTimer timer(r.stats, &StageSeconds::loc1);
+            edges = loc1_edges(r.complex, dates, maps, rule, pool);
+            r.stats.loc1_edges = edges.size();
         }
-        dates.release();
-        StageTimer timer(t.collapse);
-        r.stats.thin_iterations = thin_to_curves(r.complex, pool).iterations;
+        StageTimer timer(r.stats, &StageSeconds::collapse);
+        r.stats.thin_iterations = thin_to_curves(r.complex, dates, edges, pool).iterations;
     }
     {
-        StageTimer timer(t.graph);
+        StageTimer timer(r.stats, &StageSeconds::graph);
         r.graph = build_graph(r.complex, r.grid, maps.d, pool);
     }
     {
-        StageTimer timer(t.node_grid);
+        StageTimer timer(r.stats, &StageSeconds::node_grid);
         r.node_grid = build_node_grid(r.grid, r.void_mask, r.graph);
     }
     if (options.compute_betti) {
-        StageTimer timer(t.betti);
+        StageTimer timer(r.stats, &StageSeconds::betti);
         r.stats.betti_skeleton = betti_numbers(r.complex, pool);
         r.stats.betti_computed = true;
     }
@@ -143,7 +149,7 @@ Result build_skeleton(std::span<const glm::vec3> triangle_positions,
     WorkerPool pool(options.threads);
     // Solid voxels, then the empty components that hold a seed.
     {
-        StageTimer timer(r.stats.seconds.voxelize);
+        StageTimer timer(r.stats, &StageSeconds::voxelize);
         const std::vector<uint8_t> solid = voxelize_solid(r.grid, triangle_positions, pool);
         VoidSelection selection = select_void(r.grid, solid, seeds);
         r.void_mask = std::move(selection.void_mask);

@@ -46,7 +46,8 @@ struct Stats {
     uint32_t thin_iterations = 0;  // iterations of the constrained (or online) run
     uint64_t loc1_edges = 0;       // edges protected by LOC₁
     uint64_t memory_estimate = 0;  // bytes, the figure checked before allocating
-    StageSeconds seconds;
+    StageSeconds seconds;      // wall clock
+    StageSeconds cpu_seconds;  // process CPU time (all threads)
 };
 
 struct Result {

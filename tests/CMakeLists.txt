@@ -28,7 +28,7 @@ add_library(vkskel_test_stats STATIC stats/chi2.cpp)
 target_include_directories(vkskel_test_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vkskel_test_stats PUBLIC glm::glm)
 
-vkskel_tests(unit unit vkskel_scene vkskel_bvh vkskel_output vkskel_cli vkskel_shared vkskel_test_stats)
+vkskel_tests(unit unit vkskel_scene vkskel_bvh vkskel_gpu_scene vkskel_output vkskel_cli vkskel_shared vkskel_test_stats)
 vkskel_tests(skeleton unit vkskel_skeleton)
 if(VKSKEL_GPU_TESTS)
   # Running vkskel as a user would, writing test scenes, comparing images by their variance.
@@ -43,4 +43,12 @@ if(VKSKEL_GPU_TESTS)
     get_filename_component(name ${source} NAME_WE)
     add_dependencies(gpu_${name} vkskel)
   endforeach()
+endif()
+
+# The benchmark's traversal yardstick against Embree 3 (linked here only, never into vkskel).
+find_package(embree 3 QUIET)
+if(embree_FOUND AND VKSKEL_GPU_TESTS)
+  add_executable(vkskel_bench bench/vkskel_bench.cpp)
+  target_link_libraries(vkskel_bench PRIVATE vkskel_host embree Threads::Threads)
+  set_target_properties(vkskel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -262,77 +262,76 @@ SHARED_INLINE void bvh_order(INOUT(float) entry_a, INOUT(uint) ref_a, INOUT(floa
     }
 }
 
-// Tests child c of a node: a leaf is intersected at once (returns FLOAT_MAX), an interior child
-// returns its entry distance, a missed one FLOAT_MAX. done is set when any_hit found a hit.
-SHARED_INLINE float bvh_visit_child(BVH_PARAM BvhNode node, vec3 scale, uint c, BvhRayState r,
-                                    bool any_hit, INOUT(BvhHit) hit, INOUT(bool) done) {
+// Child c's entry distance, or FLOAT_MAX when the ray misses it (or it is an unused slot).
+SHARED_INLINE float bvh_child_entry(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax) {
     float entry;
-    if (!bvh_child_hit(node, scale, c, r, hit.t, entry)) return FLOAT_MAX;
-    uint ref = node.children[c];
-    if (!bvh_is_leaf(ref)) return entry;
-    uint count = (ref >> BVH_LEAF_COUNT_SHIFT) & 0xfu;
-    if (bvh_leaf_hit(BVH_ARG ref & BVH_LEAF_FIRST_MASK, count, r, any_hit, hit) && any_hit)
-        done = true;
-    return FLOAT_MAX;
+    bool hit = bvh_child_hit(node, scale, c, r, tmax, entry);
+    return hit && node.children[c] != BVH_LEAF_BIT ? entry : FLOAT_MAX;
 }
 
-// Stack-based traversal, nearer children first; hit.t shrinks as hits are found.
+// Stack-based traversal, nearer children first; hit.t shrinks as hits are found. Written for
+// SIMD machines that run every branch under a mask (lavapipe): each iteration visits at most
+// one node and then one leaf, whichever kind the ray is at, so lanes stay in step.
 SHARED_INLINE bool bvh_traverse(BVH_PARAM BvhRay ray, bool any_hit, OUT(BvhHit) hit) {
     BvhRayState r = bvh_ray_state(ray);
     hit.t = ray.tmax;
     hit.triangle = INVALID_INDEX;
     hit.barycentrics = vec2(0.0f);
-    uint stack_node[BVH_STACK_SIZE];
+    uint stack_ref[BVH_STACK_SIZE];
     float stack_entry[BVH_STACK_SIZE];
     uint stack_size = 0u;
-    uint node_index = 0u;
-    bool done = false;
-    while (!done) {
-        // Intersect the leaves among the four children; keep the interior ones that are hit.
-        BvhNode node = BVH_NODE(node_index);
-        vec3 scale = bvh_node_scale(node.exponents);
-        float e0 = bvh_visit_child(BVH_ARG node, scale, 0u, r, any_hit, hit, done);
-        float e1 = bvh_visit_child(BVH_ARG node, scale, 1u, r, any_hit, hit, done);
-        float e2 = bvh_visit_child(BVH_ARG node, scale, 2u, r, any_hit, hit, done);
-        float e3 = bvh_visit_child(BVH_ARG node, scale, 3u, r, any_hit, hit, done);
-        if (done) break;
-        // Sort them by entry distance (a sorting network), descend into the nearest, push the rest.
-        uint c0 = node.children.x;
-        uint c1 = node.children.y;
-        uint c2 = node.children.z;
-        uint c3 = node.children.w;
-        bvh_order(e0, c0, e1, c1);
-        bvh_order(e2, c2, e3, c3);
-        bvh_order(e0, c0, e2, c2);
-        bvh_order(e1, c1, e3, c3);
-        bvh_order(e1, c1, e2, c2);
-        if (e0 < FLOAT_MAX) {
-            node_index = c0;
+    uint ref = 0u;  // the root node
+    while (true) {
+        bool have_ref = true;
+        if (!bvh_is_leaf(ref)) {
+            // Sort the children that the ray enters (a sorting network), go on with the nearest.
+            BvhNode node = BVH_NODE(ref);
+            vec3 scale = bvh_node_scale(node.exponents);
+            float e0 = bvh_child_entry(node, scale, 0u, r, hit.t);
+            float e1 = bvh_child_entry(node, scale, 1u, r, hit.t);
+            float e2 = bvh_child_entry(node, scale, 2u, r, hit.t);
+            float e3 = bvh_child_entry(node, scale, 3u, r, hit.t);
+            uint c0 = node.children.x;
+            uint c1 = node.children.y;
+            uint c2 = node.children.z;
+            uint c3 = node.children.w;
+            bvh_order(e0, c0, e1, c1);
+            bvh_order(e2, c2, e3, c3);
+            bvh_order(e0, c0, e2, c2);
+            bvh_order(e1, c1, e3, c3);
+            bvh_order(e1, c1, e2, c2);
+            ref = c0;
+            have_ref = e0 < FLOAT_MAX;
+            // Push the others, farthest first.
             if (e3 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
-                stack_node[stack_size] = c3;
+                stack_ref[stack_size] = c3;
                 stack_entry[stack_size] = e3;
                 ++stack_size;
             }
             if (e2 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
-                stack_node[stack_size] = c2;
+                stack_ref[stack_size] = c2;
                 stack_entry[stack_size] = e2;
                 ++stack_size;
             }
             if (e1 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
-                stack_node[stack_size] = c1;
+                stack_ref[stack_size] = c1;
                 stack_entry[stack_size] = e1;
                 ++stack_size;
             }
-            continue;
         }
-        // Pop the next node that the ray still reaches before its closest hit so far.
-        bool found = false;
-        while (stack_size > 0u && !found) {
+        if (have_ref && bvh_is_leaf(ref)) {
+            uint count = (ref >> BVH_LEAF_COUNT_SHIFT) & 0xfu;
+            if (bvh_leaf_hit(BVH_ARG ref & BVH_LEAF_FIRST_MASK, count, r, any_hit, hit) && any_hit)
+                break;
+            have_ref = false;
+        }
+        // Pop the next child that the ray still reaches before its closest hit so far.
+        while (!have_ref && stack_size > 0u) {
             --stack_size;
-            node_index = stack_node[stack_size];
-            found = stack_entry[stack_size] <= hit.t;
+            ref = stack_ref[stack_size];
+            have_ref = stack_entry[stack_size] <= hit.t;
         }
-        if (!found) break;
+        if (!have_ref) break;
     }
     return hit.triangle != INVALID_INDEX;
 }

@@ -49,11 +49,13 @@ int main(int argc, char** argv) {
     options.compute_betti = false;
     int repeat = 1;
     std::string void_out;
+    bool cpu = false;
     for (int a = 3; a < argc; ++a) {
         const std::string arg = argv[a];
         if (arg == "--online") options.online = true;
         else if (arg == "--squares") options.max_over_squares = true;
         else if (arg == "--betti") options.compute_betti = true;
+        else if (arg == "--cpu") cpu = true;
         else if (arg == "--threads" && a + 1 < argc) options.threads = std::atoi(argv[++a]);
         else if (arg == "--repeat" && a + 1 < argc) repeat = std::atoi(argv[++a]);
         else if (arg == "--void-out" && a + 1 < argc) void_out = argv[++a];
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
     std::printf("volume\tgrid\tvoid_voxels\tcomplex\tdates\tdistance\tloc1\tcollapse\tgraph\tnode_grid\tskeleton\tnodes\tedges\titerations\tpeak_mib\tbetti\n");
     for (int r = 0; r < repeat; ++r) {
         const Result result = build_skeleton_from_void(volume.grid, volume.void_mask, options);
-        const StageSeconds& t = result.stats.seconds;
+        const StageSeconds& t = cpu ? result.stats.cpu_seconds : result.stats.seconds;
         const glm::ivec3 d = result.grid.dims;
         std::printf("%s\t%dx%dx%d\t%llu\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\t%zu\t%u+%u\t%.0f\t%s\n",
                     name.c_str(), d.x, d.y, d.z, static_cast<unsigned long long>(result.stats.void_voxels),

@@ -921,7 +921,7 @@ TEST(SceneGltfBadInput, CameraReferenceOutOfRange) {
 TEST(SceneGltfBadInput, LightReferenceOutOfRange) {
     Gltf g = lit_triangle({{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
     expect_gltf_error(g, "light");
-    Gltf h = lit_triangle({{"extensions", {{"KHR_lights_punctual", 0}}}});
+    Gltf h = lit_triangle({{"extensions", {{"KHR_lights_punctual", {{"light", "zero"}}}}}});
     expect_gltf_error(h, "light");
 }
 

@@ -1,0 +1,92 @@
+// LOC₁ and Alg. 2: the edges kept, W kept whole, and the constrained run started where it
+// parts from the unconstrained one giving exactly the run from X.
+#include <gtest/gtest.h>
+
+#include "skeleton/curvilinear.h"
+#include "skeleton/dates.h"
+#include "skeleton/distance.h"
+#include "volumes.h"
+
+namespace vkskel::skeleton {
+namespace {
+
+using testing::Volume;
+
+struct Prepared {
+    CellGrid grid;
+    DeathMap dates;
+    DistanceMaps maps;
+};
+
+Prepared prepare(const Volume& v, WorkerPool& pool) {
+    Prepared p{CellGrid::from_void(v.grid.dims, v.void_mask, pool), {}, {}};
+    p.maps = compute_distance_maps(v.grid.dims, v.void_mask, pool);
+    p.dates = compute_dates(p.grid, pool);
+    return p;
+}
+
+TEST(Curvilinear, ShortcutGivesTheRunFromX) {
+    WorkerPool pool(2);
+    const std::vector<Volume> volumes = {testing::tube(40, 3.5f), testing::room_with_torus(20), testing::corridor_maze(24),
+                                         testing::four_pillars(20), testing::random_blobs(20, 4, 14)};
+    for (const Volume& v : volumes) {
+        for (Loc1Rule rule : {Loc1Rule::birth, Loc1Rule::max_over_squares}) {
+            Prepared a = prepare(v, pool);
+            const std::vector<uint32_t> edges = loc1_edges(a.grid, a.dates, a.maps, rule, pool);
+            CellGrid b = a.grid.clone();
+            thin_to_curves(a.grid, a.dates, edges, pool, true);
+            thin_to_curves(b, a.dates, edges, pool, false);
+            EXPECT_EQ(a.grid.presence_raw(), b.presence_raw()) << v.name;
+        }
+    }
+}
+
+TEST(Curvilinear, TheShortcutSkipsIterationsOnATube) {
+    WorkerPool pool(1);
+    Prepared p = prepare(testing::tube(40, 3.5f), pool);
+    const std::vector<uint32_t> edges = loc1_edges(p.grid, p.dates, p.maps, Loc1Rule::birth, pool);
+    ASSERT_FALSE(edges.empty());
+    const uint32_t first = first_w_free_iteration(p.grid, p.dates, edges);
+    EXPECT_GT(first, 1u);
+    EXPECT_LT(first, p.dates.iterations);
+    // No LOC₁ edge: the constrained run is the unconstrained one.
+    EXPECT_EQ(first_w_free_iteration(p.grid, p.dates, {}), k_unbounded_layers);
+}
+
+TEST(Curvilinear, KeptEdgesFollowTheRule) {
+    WorkerPool pool(2);
+    const Volume v = testing::room_with_torus(20);
+    Prepared p = prepare(v, pool);
+    const std::vector<uint32_t> edges = loc1_edges(p.grid, p.dates, p.maps, Loc1Rule::birth, pool);
+    size_t immortal = 0;
+    for (uint32_t i = 0; i < p.grid.cell_count(); ++i) {
+        if (!p.dates.in_x(i) || p.grid.dimension(i) != 1) continue;
+        const bool kept = std::binary_search(edges.begin(), edges.end(), i);
+        const int death = p.dates.death(i), birth = p.dates.birth(p.grid, i);
+        if (death == k_never) {
+            EXPECT_TRUE(kept);  // the torus's loop and cavity surface never die
+            ++immortal;
+            continue;
+        }
+        EXPECT_EQ(kept, death - birth > p.maps.decenter(p.grid.coords(i)) + birth);
+        if (death == birth) EXPECT_FALSE(kept);
+    }
+    EXPECT_GT(immortal, 0u);
+}
+
+TEST(Curvilinear, WStaysWhole) {
+    WorkerPool pool(2);
+    Prepared p = prepare(testing::corridor_maze(24), pool);
+    const std::vector<uint32_t> edges = loc1_edges(p.grid, p.dates, p.maps, Loc1Rule::birth, pool);
+    ASSERT_FALSE(edges.empty());
+    thin_to_curves(p.grid, p.dates, edges, pool);
+    for (uint32_t e : edges) {
+        ASSERT_TRUE(p.grid.present(e));
+        const CellNeighbours& n = p.grid.neighbours(p.grid.state(e));
+        for (int f = 0; f < n.face_count; ++f) ASSERT_TRUE(p.grid.present(static_cast<uint32_t>(e + n.faces[f])));
+    }
+    EXPECT_EQ(p.grid.count_by_dimension(pool)[3], 0u);
+}
+
+}  // namespace
+}  // namespace vkskel::skeleton
