@@ -16,7 +16,7 @@ vkskel_module(vkskel_scene scene_gltf.cpp gltf_accessor.cpp scene.cpp)
 target_link_libraries(vkskel_scene PRIVATE TinyGLTF::TinyGLTF)
 
 # Binned-SAH BVH and its CPU traversal.
-vkskel_module(vkskel_bvh bvh.cpp)
+vkskel_module(vkskel_bvh bvh.cpp bvh_sah.cpp)
 
 # The `vkskel skeleton` subcommand: scene -> skeleton exports.
 vkskel_module(vkskel_skeleton_command skeleton_command.cpp)

@@ -5,12 +5,6 @@
 #include <limits>
 
 #include "host/error.h"
-#include <cstdlib>
-
-static int vkskel_mutant() {
-    static const int m = std::getenv("VKSKEL_MUTANT") ? std::atoi(std::getenv("VKSKEL_MUTANT")) : 0;
-    return m;
-}
 
 namespace vkskel::gltf {
 namespace {
@@ -39,30 +33,41 @@ bool multiply(uint64_t a, uint64_t b, uint64_t& product) {
 }
 
 // a + b with the same overflow check.
-bool add(uint64_t a, uint64_t b, uint64_t& sum) { return !__builtin_add_overflow(a, b, &sum); }
+bool add(uint64_t a, uint64_t b, uint64_t& sum) {
+    return !__builtin_add_overflow(a, b, &sum);
+}
 
 // Bytes per component of the glTF component types (DOUBLE is not glTF: refused).
 size_t component_size(int type) {
     switch (type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_INT:
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        default: return 0;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;
     }
 }
 
 // Components per element of the vector types the loader reads (matrices are never read).
 int component_count(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        default: return 0;
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        default:
+            return 0;
     }
 }
 
@@ -75,7 +80,8 @@ const char* type_name(int components) {
 // Checks that bufferView `index` exists and lies inside its buffer.
 ViewBytes view_bytes(const tinygltf::Model& model, int index, const std::string& what) {
     if (index < 0 || size_t(index) >= model.bufferViews.size())
-        throw Error(what + " refers to bufferView " + std::to_string(index) + ", which does not exist");
+        throw Error(what + " refers to bufferView " + std::to_string(index) +
+                    ", which does not exist");
     const tinygltf::BufferView& view = model.bufferViews[size_t(index)];
     const std::string name = "bufferView " + std::to_string(index);
     if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
@@ -83,7 +89,7 @@ ViewBytes view_bytes(const tinygltf::Model& model, int index, const std::string&
                     ", which does not exist");
     const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
     uint64_t end = 0;
-    if (vkskel_mutant() != 33 && (!add(view.byteOffset, view.byteLength, end) || end > data.size()))
+    if (!add(view.byteOffset, view.byteLength, end) || end > data.size())
         throw Error(name + " (bytes " + std::to_string(view.byteOffset) + " to " +
                     std::to_string(view.byteOffset) + "+" + std::to_string(view.byteLength) +
                     ") reaches past the end of buffer " + std::to_string(view.buffer) + " (" +
@@ -94,10 +100,9 @@ ViewBytes view_bytes(const tinygltf::Model& model, int index, const std::string&
 // Checks that `count` elements of `element` bytes, `stride` apart from `offset`, fit in `length`.
 bool fits(uint64_t offset, uint64_t count, uint64_t stride, uint64_t element, uint64_t length) {
     if (count == 0) return offset <= length;
-    if (vkskel_mutant() == 31) return offset + (count - 1) * stride + element <= length;
     uint64_t span = 0, end = 0;
-    return multiply(count - 1, stride, span) && add(offset, span, end) &&
-           add(end, element, end) && end <= length;
+    return multiply(count - 1, stride, span) && add(offset, span, end) && add(end, element, end) &&
+           end <= length;
 }
 
 // Validates accessor `index` (type, component type, view, bounds) and returns where it lives.
@@ -111,8 +116,7 @@ Layout layout(const tinygltf::Model& model, int index, int components, const std
     out.component_type = accessor.componentType;
     out.component_size = component_size(accessor.componentType);
     out.normalized = accessor.normalized;
-    if (out.components != components && vkskel_mutant() != 37)
-        throw Error(name + " must be " + type_name(components));
+    if (out.components != components) throw Error(name + " must be " + type_name(components));
     if (out.component_size == 0)
         throw Error(name + " has an invalid componentType " +
                     std::to_string(accessor.componentType));
@@ -123,10 +127,10 @@ Layout layout(const tinygltf::Model& model, int index, int components, const std
     if (accessor.bufferView < 0) return out;
     const ViewBytes view = view_bytes(model, accessor.bufferView, name);
     if (view.stride != 0) out.stride = view.stride;
-    if (out.stride < element && vkskel_mutant() != 34)
+    if (out.stride < element)
         throw Error(name + ": byteStride " + std::to_string(out.stride) +
                     " is smaller than its element (" + std::to_string(element) + " bytes)");
-    if (vkskel_mutant() != 38 && !fits(accessor.byteOffset, count, out.stride, element, view.length))
+    if (!fits(accessor.byteOffset, count, out.stride, element, view.length))
         throw Error(name + ": " + std::to_string(count) + " elements from byteOffset " +
                     std::to_string(accessor.byteOffset) + " reach past the end of bufferView " +
                     std::to_string(accessor.bufferView) + " (" + std::to_string(view.length) +
@@ -156,11 +160,14 @@ double component(const unsigned char* p, int type, bool normalized) {
         }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             const double v = load(uint16_t());
-            return normalized ? v / (vkskel_mutant() == 35 ? 1.0 : 65535.0) : v;
+            return normalized ? v / 65535.0 : v;
         }
-        case TINYGLTF_COMPONENT_TYPE_INT: return load(int32_t());
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load(uint32_t());
-        default: return load(float());
+        case TINYGLTF_COMPONENT_TYPE_INT:
+            return load(int32_t());
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+            return load(uint32_t());
+        default:
+            return load(float());
     }
 }
 
@@ -175,9 +182,8 @@ void decode(const Layout& layout, T* out) {
     for (size_t i = 0; i < layout.count; ++i) {
         const unsigned char* element = layout.data + i * layout.stride;
         for (size_t c = 0; c < n; ++c)
-            out[i * n + c] =
-                T(component(element + c * layout.component_size, layout.component_type,
-                            layout.normalized));
+            out[i * n + c] = T(component(element + c * layout.component_size, layout.component_type,
+                                         layout.normalized));
     }
 }
 
@@ -213,11 +219,12 @@ void apply_sparse(const tinygltf::Model& model, int index, const Layout& base, T
         index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
         throw Error(name + ": sparse indices must be unsigned integers");
     const size_t count = size_t(sparse.count);
-    const Layout indices = sparse_layout(model, sparse.indices.bufferView, sparse.indices.byteOffset,
-                                         count, 1, index_type, false, name + " sparse indices");
-    const Layout values =
-        sparse_layout(model, sparse.values.bufferView, sparse.values.byteOffset, count,
-                      base.components, base.component_type, base.normalized, name + " sparse values");
+    const Layout indices =
+        sparse_layout(model, sparse.indices.bufferView, sparse.indices.byteOffset, count, 1,
+                      index_type, false, name + " sparse indices");
+    const Layout values = sparse_layout(model, sparse.values.bufferView, sparse.values.byteOffset,
+                                        count, base.components, base.component_type,
+                                        base.normalized, name + " sparse values");
     budget.take(count, sizeof(uint32_t) + sizeof(T) * size_t(base.components), name);
     std::vector<uint32_t> targets(count);
     decode(indices, targets.data());
@@ -242,7 +249,7 @@ std::vector<T> read(const tinygltf::Model& model, int index, int components,
     budget.take(base.count, sizeof(T) * size_t(components), name);
     std::vector<T> out(base.count * size_t(components));
     decode(base, out.data());
-    if (model.accessors[size_t(index)].sparse.isSparse && vkskel_mutant() != 36)
+    if (model.accessors[size_t(index)].sparse.isSparse)
         apply_sparse(model, index, base, out.data(), name, budget);
     return out;
 }
@@ -251,14 +258,12 @@ std::vector<T> read(const tinygltf::Model& model, int index, int components,
 
 // Accounts for an allocation before it happens.
 void MemoryBudget::take(uint64_t count, uint64_t size, const std::string& what) {
-    if (vkskel_mutant() == 32) return;
     uint64_t bytes = 0, total = 0;
     if (!multiply(count, size, bytes) || !add(m_used, bytes, total) || total > m_limit)
-        throw Error(what + " needs " +
-                    (bytes == 0 && count != 0 ? std::string("more than 2^64")
-                                              : std::to_string(bytes)) +
-                    " bytes, more than the loader's memory limit of " + std::to_string(m_limit) +
-                    " bytes");
+        throw Error(
+            what + " needs " +
+            (bytes == 0 && count != 0 ? std::string("more than 2^64") : std::to_string(bytes)) +
+            " bytes, more than the loader's memory limit of " + std::to_string(m_limit) + " bytes");
     m_used = total;
 }
 
@@ -278,8 +283,8 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, int comp
 }
 
 // Unsigned integers for primitive indices.
-std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index,
-                                   const std::string& what, MemoryBudget& budget) {
+std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& what,
+                                   MemoryBudget& budget) {
     accessor_count(model, index, what);
     const tinygltf::Accessor& accessor = model.accessors[size_t(index)];
     const int type = accessor.componentType;

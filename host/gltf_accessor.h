@@ -33,7 +33,7 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, int comp
                                const std::string& what, MemoryBudget& budget);
 
 // Reads a SCALAR accessor of unsigned 8/16/32-bit integers (primitive indices).
-std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index,
-                                   const std::string& what, MemoryBudget& budget);
+std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& what,
+                                   MemoryBudget& budget);
 
 }  // namespace vkskel::gltf

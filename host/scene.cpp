@@ -4,12 +4,6 @@
 #include <cmath>
 
 #include "host/scene_gltf.h"
-#include <cstdlib>
-
-static int vkskel_mutant() {
-    static const int m = std::getenv("VKSKEL_MUTANT") ? std::atoi(std::getenv("VKSKEL_MUTANT")) : 0;
-    return m;
-}
 
 namespace vkskel {
 
@@ -21,7 +15,7 @@ Camera default_camera(const Scene& scene) {
     const glm::vec3 center = scene.bounds.empty() ? glm::vec3(0.0f) : scene.bounds.center();
     float radius = scene.bounds.empty() ? 0.0f : 0.5f * glm::length(scene.bounds.extent());
     if (!(radius > 0.0f) || !std::isfinite(radius)) radius = 1.0f;
-    const float distance = vkskel_mutant() == 42 ? radius : radius / std::sin(0.5f * camera.yfov);
+    const float distance = radius / std::sin(0.5f * camera.yfov);
     camera.position = center + glm::vec3(0.0f, 0.0f, distance);
     camera.forward = glm::vec3(0.0f, 0.0f, -1.0f);
     camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
@@ -46,9 +40,9 @@ const Camera& choose_camera(const Scene& scene, const std::string& index_or_name
     const std::string where = scene.path.empty() ? "the scene" : scene.path;
     if (scene.cameras.empty())
         throw Error("--camera " + index_or_name + ": " + where + " has no cameras");
-    const bool digits = !index_or_name.empty() &&
-                        std::all_of(index_or_name.begin(), index_or_name.end(),
-                                    [](char c) { return c >= '0' && c <= '9'; });
+    const bool digits =
+        !index_or_name.empty() && std::all_of(index_or_name.begin(), index_or_name.end(),
+                                              [](char c) { return c >= '0' && c <= '9'; });
     if (digits) {
         size_t index = 0;
         const char* end = index_or_name.data() + index_or_name.size();
@@ -59,9 +53,9 @@ const Camera& choose_camera(const Scene& scene, const std::string& index_or_name
     for (const Camera& camera : scene.cameras)
         if (camera.name == index_or_name) return camera;
     for (const Camera& camera : scene.cameras)
-        if (!camera.camera_name.empty() && camera.camera_name == index_or_name && vkskel_mutant() != 41) return camera;
-    throw Error("--camera " + index_or_name + ": no such camera in " + where + " (cameras: " +
-                camera_list(scene) + ")");
+        if (!camera.camera_name.empty() && camera.camera_name == index_or_name) return camera;
+    throw Error("--camera " + index_or_name + ": no such camera in " + where +
+                " (cameras: " + camera_list(scene) + ")");
 }
 
 }  // namespace vkskel

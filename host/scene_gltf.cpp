@@ -16,19 +16,13 @@
 #include <optional>
 #include <set>
 
+#include <tiny_gltf.h>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
-#include <tiny_gltf.h>
 
 #include "host/gltf_accessor.h"
-#include <cstdlib>
-
-static int vkskel_mutant() {
-    static const int m = std::getenv("VKSKEL_MUTANT") ? std::atoi(std::getenv("VKSKEL_MUTANT")) : 0;
-    return m;
-}
 
 namespace vkskel {
 namespace {
@@ -71,7 +65,6 @@ private:
 
 // Cuts the payload out of "data:...;base64,PAYLOAD" (tinygltf quotes whole URIs in errors).
 std::string without_payloads(std::string text) {
-    if (vkskel_mutant() == 24) return text;
     for (size_t at = text.find(";base64,"); at != std::string::npos;
          at = text.find(";base64,", at + 1)) {
         const size_t begin = at + 8;
@@ -83,7 +76,6 @@ std::string without_payloads(std::string text) {
 
 // tinygltf's messages can span lines and end in newlines: join them into one short line.
 std::string one_line(const std::string& text) {
-    if (vkskel_mutant() == 23) return text;
     constexpr size_t kMaxLength = 400;
     std::string out;
     bool pending = false;
@@ -109,7 +101,7 @@ std::vector<unsigned char> read_file(const std::string& path, uint64_t limit) {
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) throw Error("file not found");
-    if (std::filesystem::is_directory(status) && vkskel_mutant() != 29) throw Error("is a directory, not a file");
+    if (std::filesystem::is_directory(status)) throw Error("is a directory, not a file");
     if (!std::filesystem::is_regular_file(status)) throw Error("not a regular file");
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (ec) throw Error("cannot read the file size: " + ec.message());
@@ -145,7 +137,6 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 
 // Refuses JSON nested deeper than kMaxJsonDepth (a deep array would exhaust tinygltf's stack).
 void check_json_depth(const unsigned char* text, size_t size) {
-    if (vkskel_mutant() == 25) return;
     int depth = 0;
     bool in_string = false, escaped = false;
     for (size_t i = 0; i < size; ++i) {
@@ -186,30 +177,31 @@ struct GlbJson {
 // Checks the GLB header and chunk table against the file's real size, then trims the data to the
 // header, the JSON chunk and the BIN chunk (tinygltf reads past a BIN chunk whose length lies).
 GlbJson check_glb(std::vector<unsigned char>& bytes) {
-    if (bytes.size() < 12) throw Error("truncated GLB: " + std::to_string(bytes.size()) +
-                                       " bytes, less than the 12-byte header");
+    if (bytes.size() < 12)
+        throw Error("truncated GLB: " + std::to_string(bytes.size()) +
+                    " bytes, less than the 12-byte header");
     if (read_u32(bytes, 0) != kGlbMagic) throw Error("not a GLB file (bad magic)");
     const uint32_t version = read_u32(bytes, 4);
     if (version != 2) throw Error("unsupported GLB version " + std::to_string(version));
     const uint64_t length = read_u32(bytes, 8);
-    if (length != bytes.size() && vkskel_mutant() != 21)
+    if (length != bytes.size())
         throw Error("GLB header says " + std::to_string(length) + " bytes but the file has " +
                     std::to_string(bytes.size()) + (length > bytes.size() ? " (truncated)" : ""));
     GlbJson json;
     uint64_t end = 12;
     for (int chunk = 0; end < length; ++chunk) {
-        if (length - end < 8) throw Error("truncated GLB: chunk " + std::to_string(chunk) +
-                                          " has no complete header");
+        if (length - end < 8)
+            throw Error("truncated GLB: chunk " + std::to_string(chunk) +
+                        " has no complete header");
         const uint64_t size = read_u32(bytes, size_t(end));
         const uint32_t type = read_u32(bytes, size_t(end) + 4);
-        if (vkskel_mutant() != 3 && size > length - end - 8)
+        if (size > length - end - 8)
             throw Error("GLB chunk " + std::to_string(chunk) + " claims " + std::to_string(size) +
                         " bytes, past the end of the file");
         if (chunk == 0 && type != kChunkJson) throw Error("GLB's first chunk is not JSON");
         if (chunk == 0 && size == 0) throw Error("GLB's JSON chunk is empty");
         if (chunk == 1 && type == kChunkBin && size % 4 != 0)
-            throw Error("GLB BIN chunk length " + std::to_string(size) +
-                        " is not a multiple of 4");
+            throw Error("GLB BIN chunk length " + std::to_string(size) + " is not a multiple of 4");
         if (chunk == 0) json = {size_t(end) + 8, size_t(size)};
         end += 8 + size;
         const bool keep = chunk == 0 || (chunk == 1 && type == kChunkBin);
@@ -254,9 +246,10 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
             : loader.LoadASCIIFromString(&model, &err, &warnings,
                                          reinterpret_cast<const char*>(bytes.data()), size, base);
     if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
-        throw Error("a buffer's data: URI does not decode to its byteLength (" + one_line(err) + ")");
+        throw Error("a buffer's data: URI does not decode to its byteLength (" + one_line(err) +
+                    ")");
     // tinygltf also reports problems it works around (a malformed factor ignored): refuse those.
-    if (!ok || (!err.empty() && vkskel_mutant() != 51)) throw Error(one_line(err));
+    if (!ok || !err.empty()) throw Error(one_line(err));
     if (!warnings.empty()) warn(one_line(warnings));
     if (model.asset.version.rfind("2.", 0) != 0)
         throw Error("unsupported glTF version '" + model.asset.version + "'");
@@ -293,7 +286,6 @@ void warn_unknown_extensions(const tinygltf::Model& model, const Warner& warn) {
     }
     for (const std::string& name : names)
         if (!supported(name)) warn("ignoring unsupported optional extension " + name);
-    for (const std::string& name : names) if (vkskel_mutant() == 5 && !supported(name)) warn("ignoring unsupported optional extension " + name);
 }
 
 // ---- Materials ----------------------------------------------------------------------------------
@@ -309,7 +301,7 @@ public:
     float number(double value, const char* what, double lo, double hi) {
         if (!std::isfinite(value)) throw Error(m_name + ": " + what + " is not a finite number");
         if (value < lo || value > hi) m_clamped.insert(what);
-        return float(vkskel_mutant() == 26 ? value : std::clamp(value, lo, hi));
+        return float(std::clamp(value, lo, hi));
     }
 
     // A vector of `n` numbers (the first three go to the result).
@@ -331,8 +323,8 @@ public:
     }
 
     // An optional 3-vector inside an extension object.
-    glm::vec3 field3(const tinygltf::Value& object, const char* key, glm::vec3 fallback,
-                     double lo, double hi) {
+    glm::vec3 field3(const tinygltf::Value& object, const char* key, glm::vec3 fallback, double lo,
+                     double hi) {
         if (!object.Has(key)) return fallback;
         const tinygltf::Value& value = object.Get(key);
         std::vector<double> numbers;
@@ -373,9 +365,9 @@ Material convert_material(const tinygltf::Material& source, size_t index, const 
     m.roughness = read.number(pbr.roughnessFactor, "roughnessFactor", 0.0, 1.0);
     const glm::vec3 emissive = read.vector(source.emissiveFactor, 3, "emissiveFactor", 0.0, kInf);
     const auto& strength = read.extension(source, "KHR_materials_emissive_strength");
-    m.emission = emissive * (vkskel_mutant() == 16 ? 1.0f : read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf));
+    m.emission = emissive * read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf);
     const auto& specular = read.extension(source, "KHR_materials_specular");
-    m.specular = vkskel_mutant() == 17 ? 1.0f : read.field(specular, "specularFactor", 1.0f, 0.0, 1.0);
+    m.specular = read.field(specular, "specularFactor", 1.0f, 0.0, 1.0);
     m.specular_color = read.field3(specular, "specularColorFactor", glm::vec3(1.0f), 0.0, kInf);
     m.ior = read.field(read.extension(source, "KHR_materials_ior"), "ior", 1.5f, 1.0, kInf);
     m.double_sided = source.doubleSided;
@@ -441,7 +433,7 @@ std::vector<int> node_parents(const tinygltf::Model& model) {
     std::vector<int> parent(model.nodes.size(), -1);
     for (size_t i = 0; i < model.nodes.size(); ++i)
         for (int child : model.nodes[i].children) {
-            if (parent[size_t(child)] != -1 && vkskel_mutant() != 13)
+            if (parent[size_t(child)] != -1)
                 throw Error("node " + std::to_string(child) + " has two parents (nodes " +
                             std::to_string(parent[size_t(child)]) + " and " + std::to_string(i) +
                             ")");
@@ -454,7 +446,7 @@ std::vector<int> node_parents(const tinygltf::Model& model) {
 std::vector<int> scene_roots(const tinygltf::Model& model, const std::vector<int>& parent) {
     if (model.defaultScene >= int(model.scenes.size()))
         throw Error("default scene " + std::to_string(model.defaultScene) + " does not exist");
-    const int chosen = model.defaultScene >= 0 && vkskel_mutant() != 14 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
+    const int chosen = model.defaultScene >= 0 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
     std::vector<int> roots;
     if (chosen < 0) {
         for (size_t i = 0; i < parent.size(); ++i)
@@ -465,11 +457,12 @@ std::vector<int> scene_roots(const tinygltf::Model& model, const std::vector<int
     const std::string name = "scene " + std::to_string(chosen);
     for (int node : model.scenes[size_t(chosen)].nodes) {
         if (node < 0 || size_t(node) >= model.nodes.size())
-            throw Error(name + " refers to node " + std::to_string(node) + ", which does not exist");
-        if (parent[size_t(node)] != -1 && vkskel_mutant() != 50)
-            throw Error(name + " lists node " + std::to_string(node) + ", which is a child of node " +
-                        std::to_string(parent[size_t(node)]));
-        if (listed[size_t(node)] && vkskel_mutant() != 52)
+            throw Error(name + " refers to node " + std::to_string(node) +
+                        ", which does not exist");
+        if (parent[size_t(node)] != -1)
+            throw Error(name + " lists node " + std::to_string(node) +
+                        ", which is a child of node " + std::to_string(parent[size_t(node)]));
+        if (listed[size_t(node)])
             throw Error(name + " lists node " + std::to_string(node) + " twice");
         listed[size_t(node)] = true;
         roots.push_back(node);
@@ -505,7 +498,7 @@ glm::dmat4 local_transform(const tinygltf::Node& node, size_t index) {
             throw Error("node " + std::to_string(index) + ": rotation is a zero quaternion");
         m *= glm::mat4_cast(q / length);
     }
-    if (!node.scale.empty()) m = vkskel_mutant() == 15 ? glm::scale(glm::dmat4(1.0), glm::make_vec3(node.scale.data())) * m : glm::scale(m, glm::make_vec3(node.scale.data()));
+    if (!node.scale.empty()) m = glm::scale(m, glm::make_vec3(node.scale.data()));
     return m;
 }
 
@@ -574,7 +567,7 @@ std::vector<uint32_t> triangle_corners(int mode, const std::vector<uint32_t>& v,
         if (mode == TINYGLTF_MODE_TRIANGLES)
             out.insert(out.end(), {v[3 * i], v[3 * i + 1], v[3 * i + 2]});
         else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
-            out.insert(out.end(), {v[i], v[i + 1 + (vkskel_mutant() == 28 ? 0 : i % 2)], v[i + 2 - (vkskel_mutant() == 28 ? 0 : i % 2)]});
+            out.insert(out.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
         else
             out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
     }
@@ -589,8 +582,7 @@ int attribute(const tinygltf::Primitive& primitive, const char* name) {
 
 // The vertex list: the indices (checked against the vertex count) or 0..count-1.
 std::vector<uint32_t> vertex_list(const tinygltf::Model& model, const tinygltf::Primitive& p,
-                                  size_t vertices, const std::string& what,
-                                  MemoryBudget& budget) {
+                                  size_t vertices, const std::string& what, MemoryBudget& budget) {
     if (p.indices < 0) {
         if (vertices > std::numeric_limits<uint32_t>::max())
             throw Error(what + " has more than 2^32 vertices");
@@ -601,7 +593,7 @@ std::vector<uint32_t> vertex_list(const tinygltf::Model& model, const tinygltf::
     }
     std::vector<uint32_t> list = gltf::read_indices(model, p.indices, what + " indices", budget);
     for (size_t i = 0; i < list.size(); ++i)
-        if (list[i] >= vertices && vkskel_mutant() != 18)
+        if (list[i] >= vertices)
             throw Error(what + ": index " + std::to_string(list[i]) + " (element " +
                         std::to_string(i) + " of accessor " + std::to_string(p.indices) +
                         ") is out of range: POSITION has " + std::to_string(vertices) +
@@ -637,21 +629,22 @@ std::optional<Primitive> decode_primitive(const tinygltf::Model& model,
     if (position < 0) return ++skipped.no_position, std::nullopt;
     Primitive out;
     out.material = p.material < 0 ? default_material : uint32_t(p.material);
-    out.positions = as_vectors<glm::vec3>(
-        gltf::read_floats(model, position, 3, what + " POSITION", budget));
+    out.positions =
+        as_vectors<glm::vec3>(gltf::read_floats(model, position, 3, what + " POSITION", budget));
     const size_t vertices = out.positions.size();
     for (size_t i = 0; i < vertices; ++i)
-        if (vkskel_mutant() != 19 && (!std::isfinite(out.positions[i].x) || !std::isfinite(out.positions[i].y) ||
-            !std::isfinite(out.positions[i].z)))
+        if (!std::isfinite(out.positions[i].x) || !std::isfinite(out.positions[i].y) ||
+            !std::isfinite(out.positions[i].z))
             throw Error(what + " POSITION (accessor " + std::to_string(position) + ") vertex " +
                         std::to_string(i) + " is not finite");
-    out.normals = as_vectors<glm::vec3>(optional_attribute(model, attribute(p, "NORMAL"), 3,
-                                                           vertices, what + " NORMAL", budget));
+    out.normals = as_vectors<glm::vec3>(
+        optional_attribute(model, attribute(p, "NORMAL"), 3, vertices, what + " NORMAL", budget));
     out.uvs = as_vectors<glm::vec2>(optional_attribute(model, attribute(p, "TEXCOORD_0"), 2,
                                                        vertices, what + " TEXCOORD_0", budget));
     for (glm::vec2& uv : out.uvs)
         if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
-    out.corners = triangle_corners(mode, vertex_list(model, p, vertices, what, budget), what, budget);
+    out.corners =
+        triangle_corners(mode, vertex_list(model, p, vertices, what, budget), what, budget);
     return out;
 }
 
@@ -662,9 +655,10 @@ std::vector<Primitive> decode_mesh(const tinygltf::Model& model, size_t index,
     std::vector<Primitive> out;
     const auto& primitives = model.meshes[index].primitives;
     for (size_t i = 0; i < primitives.size(); ++i) {
-        const std::string what = "mesh " + std::to_string(index) + " primitive " + std::to_string(i);
-        if (auto primitive = decode_primitive(model, primitives[i], what, default_material, skipped,
-                                              budget))
+        const std::string what =
+            "mesh " + std::to_string(index) + " primitive " + std::to_string(i);
+        if (auto primitive =
+                decode_primitive(model, primitives[i], what, default_material, skipped, budget))
             out.push_back(std::move(*primitive));
     }
     return out;
@@ -690,7 +684,7 @@ glm::vec3 vertex_normal(const std::vector<glm::vec3>& normals, uint32_t v,
 void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene) {
     const glm::dmat3 linear(world);
     const bool mirrored = glm::determinant(linear) < 0.0;
-    const glm::dmat3 normal_matrix = vkskel_mutant() == 7 ? linear : glm::inverseTranspose(linear);
+    const glm::dmat3 normal_matrix = glm::inverseTranspose(linear);
     std::vector<glm::vec3> positions(p.positions.size());
     for (size_t i = 0; i < positions.size(); ++i) {
         positions[i] = glm::vec3(world * glm::dvec4(glm::dvec3(p.positions[i]), 1.0));
@@ -701,17 +695,17 @@ void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene
     }
     for (size_t t = 0; t + 2 < p.corners.size(); t += 3) {
         uint32_t v[3] = {p.corners[t], p.corners[t + 1], p.corners[t + 2]};
-        if (mirrored && vkskel_mutant() != 2) std::swap(v[1], v[2]);
+        if (mirrored) std::swap(v[1], v[2]);
         const glm::dvec3 a = positions[v[0]], b = positions[v[1]], c = positions[v[2]];
         const glm::dvec3 cross = glm::cross(b - a, c - a);
         const double area2 = glm::length(cross);
-        const double longest = std::max({glm::dot(b - a, b - a), glm::dot(c - a, c - a),
-                                         glm::dot(c - b, c - b)});
-        if (vkskel_mutant() != 8 && (!(area2 > 1e-10 * longest) || !std::isfinite(area2))) {
+        const double longest =
+            std::max({glm::dot(b - a, b - a), glm::dot(c - a, c - a), glm::dot(c - b, c - b)});
+        if (!(area2 > 1e-10 * longest) || !std::isfinite(area2)) {
             ++scene.degenerate_triangles;
             continue;
         }
-        const glm::vec3 flat = vkskel_mutant() == 6 ? glm::vec3(0, 0, 1) : glm::vec3(cross / area2);
+        const glm::vec3 flat(cross / area2);
         for (uint32_t k : v) {
             scene.positions.push_back(positions[k]);
             scene.normals.push_back(vertex_normal(p.normals, k, normal_matrix, flat));
@@ -731,7 +725,7 @@ void check_cameras(const tinygltf::Model& model) {
         if (camera.type != "perspective") continue;
         const auto& p = camera.perspective;
         const std::string name = "camera " + std::to_string(i);
-        if (vkskel_mutant() != 11 && !(p.yfov > 0.0 && p.yfov < std::numbers::pi))
+        if (!(p.yfov > 0.0 && p.yfov < std::numbers::pi))
             throw Error(name + ": yfov " + std::to_string(p.yfov) + " is not in (0, pi)");
         if (!(p.aspectRatio >= 0.0) || !std::isfinite(p.aspectRatio))
             throw Error(name + ": aspectRatio " + std::to_string(p.aspectRatio) +
@@ -748,7 +742,7 @@ struct Frame {
 
 Frame node_frame(const glm::dmat4& world, const std::string& what) {
     const glm::dmat3 linear(world);
-    const glm::dvec3 forward = glm::normalize(linear * glm::dvec3(0, 0, vkskel_mutant() == 12 ? 1 : -1));
+    const glm::dvec3 forward = glm::normalize(linear * glm::dvec3(0, 0, -1));
     glm::dvec3 up = linear * glm::dvec3(0, 1, 0);
     up = glm::normalize(up - glm::dot(up, forward) * forward);
     if (!std::isfinite(forward.x + forward.y + forward.z + up.x + up.y + up.z))
@@ -791,7 +785,8 @@ void check_lights(const tinygltf::Model& model) {
         if (!(light.intensity >= 0.0) || !std::isfinite(light.intensity))
             throw Error(name + ": intensity is negative or not finite");
         const double inner = light.spot.innerConeAngle, outer = light.spot.outerConeAngle;
-        if (light.type == "spot" && !(inner >= 0.0 && inner < outer && outer <= std::numbers::pi / 2 + 1e-6))
+        if (light.type == "spot" &&
+            !(inner >= 0.0 && inner < outer && outer <= std::numbers::pi / 2 + 1e-6))
             throw Error(name + ": spot cone angles must satisfy 0 <= inner < outer <= pi/2");
     }
 }
@@ -832,13 +827,13 @@ void add_light(const tinygltf::Model& model, const Instance& instance, int index
 
 // Checks everything that does not depend on the chosen scene.
 void validate_model(const tinygltf::Model& model, const Warner& warn) {
-    if (vkskel_mutant() != 4) check_required_extensions(model);
+    check_required_extensions(model);
     warn_unknown_extensions(model, warn);
     check_node_references(model);
-    if (vkskel_mutant() != 1) check_acyclic(model);
+    check_acyclic(model);
     check_cameras(model);
     check_lights(model);
-    for (size_t i = 0; i < model.nodes.size(); ++i) if (vkskel_mutant() != 53) node_light(model, i);
+    for (size_t i = 0; i < model.nodes.size(); ++i) node_light(model, i);
 }
 
 // The decoded meshes (by glTF index) and the most triangles the soup can get from them.
@@ -849,9 +844,8 @@ struct DecodedMeshes {
 
 // Decodes the meshes the instances use, once each, and sizes the soup before filling it.
 DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
-                                                       const std::vector<Instance>& instances,
-                                                       uint32_t default_material,
-                                                       SkipCounts& skipped, MemoryBudget& budget) {
+                                 const std::vector<Instance>& instances, uint32_t default_material,
+                                 SkipCounts& skipped, MemoryBudget& budget) {
     std::vector<std::vector<Primitive>> meshes(model.meshes.size());
     std::vector<bool> decoded(model.meshes.size(), false);
     uint64_t triangles = 0;
@@ -859,12 +853,13 @@ DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
         const int mesh = model.nodes[instance.node].mesh;
         if (mesh < 0) continue;
         if (!decoded[size_t(mesh)])
-            meshes[size_t(mesh)] = decode_mesh(model, size_t(mesh), default_material, skipped, budget);
+            meshes[size_t(mesh)] =
+                decode_mesh(model, size_t(mesh), default_material, skipped, budget);
         decoded[size_t(mesh)] = true;
         for (const Primitive& p : meshes[size_t(mesh)]) triangles += p.corners.size() / 3;
     }
-    budget.take(vkskel_mutant() == 30 ? 0 : triangles, kBytesPerTriangle, "the scene's " + std::to_string(triangles) +
-                                                  " triangles");
+    budget.take(triangles, kBytesPerTriangle,
+                "the scene's " + std::to_string(triangles) + " triangles");
     return {std::move(meshes), size_t(triangles)};
 }
 
@@ -898,7 +893,7 @@ Scene assemble(const tinygltf::Model& model, const std::string& path, const Warn
             scene.material_ids.end() ||
         scene.materials.empty())
         scene.materials.push_back(Material{.name = "default"});  // the spec's default material
-    if (skipped.points_lines && vkskel_mutant() != 10)
+    if (skipped.points_lines)
         warn("skipped " + std::to_string(skipped.points_lines) + " point or line primitive(s)");
     if (skipped.no_position)
         warn("skipped " + std::to_string(skipped.no_position) + " primitive(s) without POSITION");
@@ -910,16 +905,17 @@ Scene assemble(const tinygltf::Model& model, const std::string& path, const Warn
 // The final checks on the soup: refuse an empty one, warn about dropped triangles and darkness.
 void check_scene(const Scene& scene, const Warner& warn) {
     if (scene.triangle_count() == 0)
-        throw Error("the scene has no triangles" +
-                    (scene.degenerate_triangles
-                         ? " (all " + std::to_string(scene.degenerate_triangles) + " are degenerate)"
-                         : std::string()));
+        throw Error(
+            "the scene has no triangles" +
+            (scene.degenerate_triangles
+                 ? " (all " + std::to_string(scene.degenerate_triangles) + " are degenerate)"
+                 : std::string()));
     if (scene.degenerate_triangles)
         warn("skipped " + std::to_string(scene.degenerate_triangles) + " degenerate triangle(s)");
     const bool emitter =
         std::any_of(scene.material_ids.begin(), scene.material_ids.end(),
                     [&](uint32_t id) { return scene.materials[id].is_emissive(); });
-    if (!emitter && scene.lights.empty() && vkskel_mutant() != 9)
+    if (!emitter && scene.lights.empty())
         warn("no emissive material and no light: the image will be black");
 }
 

@@ -297,10 +297,13 @@ private:
     std::vector<FreePair> m_work_pairs;
 };
 
-// ParDirCollapse with the protect bits as W.
-inline CollapseReport par_dir_collapse(CellGrid& grid, uint32_t max_layers, WorkerPool& pool) {
+// ParDirCollapse with the protect bits as W; pure: X is the closure of its cubes.
+inline CollapseReport par_dir_collapse(CellGrid& grid, uint32_t max_layers, WorkerPool& pool,
+                                       bool pure = true) {
     PlainPolicy policy;
-    return DirCollapse<PlainPolicy>(grid, policy, pool).run(max_layers);
+    DirCollapse<PlainPolicy> collapse(grid, policy, pool);
+    collapse.assume_pure(pure);
+    return collapse.run(max_layers);
 }
 
 }  // namespace vkskel::skeleton

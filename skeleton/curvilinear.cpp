@@ -154,7 +154,8 @@ uint32_t first_w_free_iteration(const CellGrid& grid, const DeathMap& dates,
 CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
                               const std::vector<uint32_t>& edges, WorkerPool& pool,
                               bool shortcut) {
-    // X as the unconstrained run left it after `skip` iterations (skip = ∞: as it ended).
+    // X as the unconstrained run left it after `skip` iterations (skip = ∞: as it ended, and
+    // there is nothing left to do but to protect W).
     const uint32_t first = shortcut ? first_w_free_iteration(grid, dates, edges) : 1;
     const uint32_t skip = first == k_unbounded_layers ? k_unbounded_layers : first - 1;
     if (skip != k_unbounded_layers) {
@@ -168,7 +169,9 @@ CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
         });
     }
     for (uint32_t edge : edges) protect_edge(grid, edge);
-    return par_dir_collapse(grid, k_unbounded_layers, pool);
+    if (skip == k_unbounded_layers) return {};
+    // A state part-way through the run is not pure: edges and vertices may be free.
+    return par_dir_collapse(grid, k_unbounded_layers, pool, skip == 0);
 }
 
 CollapseReport thin_online(CellGrid& grid, const DistanceMaps& maps, Loc1Rule rule,

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "skeleton/curvilinear.h"
 #include "skeleton/dates.h"
@@ -59,9 +60,46 @@ std::string dims_text(glm::ivec3 d) {
     return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }
 
+// D and Ω, timed.
+DistanceMaps distance_stage(Result& r, WorkerPool& pool) {
+    StageTimer timer(r.stats, &StageSeconds::distance);
+    return compute_distance_maps(r.grid.dims, r.void_mask, pool);
+}
+
+// The dates run, then LOC₁ and Alg. 2 (maps must be ready when LOC₁ starts: compute is called
+// right after the dates run has been started, possibly on its own thread).
+void thin_two_runs(Result& r, DistanceMaps& maps, Loc1Rule rule, bool overlap, WorkerPool& pool) {
+    DeathMap dates;
+    {
+        // With overlap, D and Ω are computed on a thread of their own (serially) meanwhile.
+        std::thread distance_thread;
+        if (overlap) {
+            distance_thread = std::thread([&] {
+                WorkerPool serial(1);
+                maps = distance_stage(r, serial);
+            });
+        }
+        StageTimer timer(r.stats, &StageSeconds::dates);
+        dates = compute_dates(r.complex, pool);
+        r.stats.date_iterations = dates.iterations;
+        if (distance_thread.joinable()) distance_thread.join();
+    }
+    if (!overlap) maps = distance_stage(r, pool);
+    std::vector<uint32_t> edges;
+    {
+        StageTimer timer(r.stats, &StageSeconds::loc1);
+        edges = loc1_edges(r.complex, dates, maps, rule, pool);
+        r.stats.loc1_edges = edges.size();
+    }
+    StageTimer timer(r.stats, &StageSeconds::collapse);
+    r.stats.thin_iterations = thin_to_curves(r.complex, dates, edges, pool).iterations;
+}
+
 // The stages after the void is known, in place on result.
 void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
     const Loc1Rule rule = options.max_over_squares ? Loc1Rule::max_over_squares : Loc1Rule::birth;
+    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     // Φ(void)⁻ and its Betti numbers.
     {
         StageTimer timer(r.stats, &StageSeconds::complex);
@@ -71,30 +109,14 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
         StageTimer timer(r.stats, &StageSeconds::betti);
         r.stats.betti_void = betti_numbers(r.complex, pool);
     }
+    // The thin complex: online (one run), or dates then the constrained run.
     DistanceMaps maps;
-    {
-        StageTimer timer(r.stats, &StageSeconds::distance);
-        maps = compute_distance_maps(r.grid.dims, r.void_mask, pool);
-    }
     if (options.online) {
+        maps = distance_stage(r, pool);
         StageTimer timer(r.stats, &StageSeconds::collapse);
         r.stats.thin_iterations = thin_online(r.complex, maps, rule, pool, &r.stats.loc1_edges).iterations;
     } else {
-        // Dates from the unconstrained run, then X back for LOC₁ and the constrained run.
-        DeathMap dates;
-        {
-            StageTimer timer(r.stats, &StageSeconds::dates);
-            dates = compute_dates(r.complex, pool);
-            r.stats.date_iterations = dates.iterations;
-        }
-        std::vector<uint32_t> edges;
-        {
-            StageTimer timer(r.stats, &StageSeconds::loc1);
-            edges = loc1_edges(r.complex, dates, maps, rule, pool);
-            r.stats.loc1_edges = edges.size();
-        }
-        StageTimer timer(r.stats, &StageSeconds::collapse);
-        r.stats.thin_iterations = thin_to_curves(r.complex, dates, edges, pool).iterations;
+        thin_two_runs(r, maps, rule, options.overlap && pool.size() > 1, pool);
     }
     {
         StageTimer timer(r.stats, &StageSeconds::graph);
@@ -104,6 +126,8 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
         StageTimer timer(r.stats, &StageSeconds::node_grid);
         r.node_grid = build_node_grid(r.grid, r.void_mask, r.graph);
     }
+    r.stats.seconds.skeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - r.stats.seconds.betti;
+    r.stats.cpu_seconds.skeleton = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC - r.stats.cpu_seconds.betti;
     if (options.compute_betti) {
         StageTimer timer(r.stats, &StageSeconds::betti);
         r.stats.betti_skeleton = betti_numbers(r.complex, pool);

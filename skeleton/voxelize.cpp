@@ -161,9 +161,9 @@ bool triangle_box_overlap(glm::dvec3 center, glm::dvec3 half, glm::dvec3 a, glm:
 }
 
 VoxelGrid make_grid(std::span<const glm::vec3> triangle_positions, int voxels) {
-    if (voxels < 2) {
+    if (voxels < 2 || voxels > 16384) {
         throw SkeletonError(SkeletonError::Kind::bad_input,
-                            "the voxel count must be at least 2, got " + std::to_string(voxels));
+                            "the voxel count must be between 2 and 16384, got " + std::to_string(voxels));
     }
     if (triangle_positions.size() < 3) {
         throw SkeletonError(SkeletonError::Kind::bad_input,

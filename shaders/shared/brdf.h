@@ -113,7 +113,9 @@ SHARED_INLINE float brdf_pdf_params(BrdfParams p, float specular_probability, ve
 }
 
 // f(wo, wi), without the cosine.
-SHARED_INLINE vec3 brdf_eval(Material m, vec3 wo, vec3 wi) { return brdf_eval_params(brdf_params(m), wo, wi); }
+SHARED_INLINE vec3 brdf_eval(Material m, vec3 wo, vec3 wi) {
+    return brdf_eval_params(brdf_params(m), wo, wi);
+}
 
 // The density with which brdf_sample produces wi (solid angle).
 SHARED_INLINE float brdf_pdf(Material m, vec3 wo, vec3 wi) {
@@ -134,7 +136,8 @@ SHARED_INLINE BrdfSample brdf_sample(Material m, vec3 wo, vec3 u) {
     float ps = brdf_specular_probability(p, wo);
     vec2 v = vec2(u.y, u.z);
     // The chosen lobe gives the direction; the mixture pdf makes the estimate exact for any wi.
-    vec3 wi = u.x < ps ? reflect_about(wo, sample_ggx_vndf(wo, p.alpha, v)) : sample_cosine_hemisphere(v);
+    vec3 wi =
+        u.x < ps ? reflect_about(wo, sample_ggx_vndf(wo, p.alpha, v)) : sample_cosine_hemisphere(v);
     float pdf = brdf_pdf_params(p, ps, wo, wi);
     if (pdf <= 0.0f) return s;
     s.wi = wi;

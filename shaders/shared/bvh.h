@@ -10,14 +10,18 @@
 //     from bounds already padded by a few ulps (bvh.cpp), so rays lying in a face still enter;
 //   - its reference, children[c]: a node index for an interior child; for a leaf, BVH_LEAF_BIT
 //     | count << BVH_LEAF_COUNT_SHIFT | first triangle (count 0 marks an unused slot).
-// Leaves own contiguous runs of BvhTriangle.
+// Leaves own contiguous runs of BvhTriangle, at most kBvhMaxLeafSize (host/bvh.h) each.
 //
 // Buffer access. The traversal reads nodes and triangles through BVH_NODE(i) / BVH_TRIANGLE(i)
-// and takes the BVH as its first parameter through BVH_PARAM, passed on with BVH_ARG:
+// (use these, not the arrays, in kernels too) and takes the BVH as its first parameter through
+// BVH_PARAM, passed on with BVH_ARG:
 //   - C++:  BVH_PARAM is `const BvhView& bvh,`; BVH_NODE(i) is bvh.nodes[i].
-//   - GLSL: BVH_PARAM is empty; this header declares the two storage buffers itself
-//           (set BVH_SET, default 0; bindings BVH_BINDING_NODES / BVH_BINDING_TRIANGLES)
-//           as bvh_nodes[] and bvh_triangles[]. Define BVH_SET before the include to move them.
+//   - GLSL: BVH_PARAM is empty; this header declares the two buffers itself, in set BVH_SET
+//           (default 0; define it before the include to move them) at BVH_BINDING_NODES and
+//           BVH_BINDING_TRIANGLES: storage buffers bvh_nodes[] / bvh_triangles[] by default, or,
+//           with BVH_TEXEL_BUFFERS defined, uniform texel buffers (R32G32B32A32_UINT views of
+//           the same bytes), about 1.6x faster on lavapipe. Check maxTexelBufferElements
+//           (4 texels a node, 3 a triangle; the spec only guarantees 65536).
 //
 // Ray-triangle test: watertight (Woop, Benthin and Wald, JCGT 2013), without the double-
 // precision fallback: a ray through a shared edge or vertex hits at least one of the triangles
@@ -39,8 +43,9 @@ const uint BVH_TRACE_BINDING_RAYS = 2u;
 const uint BVH_TRACE_BINDING_HITS = 3u;
 const uint BVH_TRACE_WORKGROUP_SIZE = 64u;
 
-// The traversal stack: at most three entries per level, and the builder keeps the tree at
-// most BVH_STACK_SIZE / 3 nodes deep, so it never overflows.
+// The traversal stack: a node pushes at most three children, so a ray at depth d holds at most
+// 3d + 3 entries; the builder keeps nodes at most (BVH_STACK_SIZE - 3) / 3 deep (the root is
+// at depth 0), so it never overflows.
 const uint BVH_STACK_SIZE = 64u;
 const uint BVH_WIDTH = 4u;
 // Child references: leaves have the top bit set, a 4-bit triangle count, a 27-bit first index.
@@ -64,7 +69,7 @@ struct BvhNode {
 
 // One triangle in BVH order, world space.
 struct BvhTriangle {
-    vec4 v0;       // xyz vertex 0, w unused
+    vec4 v0;  // xyz vertex 0, w unused
     vec4 v1;
     vec4 v2;
 };
@@ -80,8 +85,8 @@ struct BvhRay {
 // A closest hit; triangle is INVALID_INDEX for a miss.
 struct BvhHit {
     float t;
-    uint triangle;       // in BVH order
-    vec2 barycentrics;   // weights of vertices 1 and 2
+    uint triangle;      // in BVH order
+    vec2 barycentrics;  // weights of vertices 1 and 2
 };
 
 // The push constants of the bvh_trace kernel.
@@ -93,10 +98,10 @@ struct BvhTracePush {
 struct BvhRayState {
     vec3 origin;
     vec3 inv_direction;
-    vec3 shear;          // (dx / dz, dy / dz, 1 / dz) in the permuted axes
+    vec3 shear;  // (dx / dz, dy / dz, 1 / dz) in the permuted axes
     uint kx;
     uint ky;
-    uint kz;             // the axis along which the direction is largest
+    uint kz;  // the axis along which the direction is largest
     float tmin;
 };
 
@@ -115,32 +120,66 @@ struct BvhView {
 #define BVH_NODE(i) bvh.nodes[i]
 #define BVH_TRIANGLE(i) bvh.triangles[i]
 #define BVH_PRECISE
+// The traversal's helpers take structs by value, as GLSL must; inlined, the copies vanish.
+#define BVH_INLINE [[gnu::always_inline]] inline
 #else
 #ifndef BVH_SET
 #define BVH_SET 0
 #endif
+#ifdef BVH_TEXEL_BUFFERS
+// The same bytes through uniform texel buffers (VK_FORMAT_R32G32B32A32_UINT views), which
+// lavapipe fetches with vector gathers; its storage buffer loads run one lane at a time.
+layout(set = BVH_SET, binding = BVH_BINDING_NODES) uniform usamplerBuffer bvh_node_texels;
+layout(set = BVH_SET, binding = BVH_BINDING_TRIANGLES) uniform usamplerBuffer bvh_triangle_texels;
+
+BvhNode bvh_load_node(uint i) {
+    int texel = int(4u * i);
+    uvec4 head = texelFetch(bvh_node_texels, texel);
+    BvhNode node;
+    node.origin = uintBitsToFloat(head.xyz);
+    node.exponents = head.w;
+    node.lo = texelFetch(bvh_node_texels, texel + 1);
+    node.hi = texelFetch(bvh_node_texels, texel + 2);
+    node.children = texelFetch(bvh_node_texels, texel + 3);
+    return node;
+}
+
+BvhTriangle bvh_load_triangle(uint i) {
+    int texel = int(3u * i);
+    BvhTriangle triangle;
+    triangle.v0 = uintBitsToFloat(texelFetch(bvh_triangle_texels, texel));
+    triangle.v1 = uintBitsToFloat(texelFetch(bvh_triangle_texels, texel + 1));
+    triangle.v2 = uintBitsToFloat(texelFetch(bvh_triangle_texels, texel + 2));
+    return triangle;
+}
+
+#define BVH_NODE(i) bvh_load_node(i)
+#define BVH_TRIANGLE(i) bvh_load_triangle(i)
+#else
 layout(set = BVH_SET, binding = BVH_BINDING_NODES, std430) readonly restrict buffer BvhNodes {
     BvhNode bvh_nodes[];
 };
-layout(set = BVH_SET, binding = BVH_BINDING_TRIANGLES, std430) readonly restrict
-    buffer BvhTriangles {
+layout(set = BVH_SET, binding = BVH_BINDING_TRIANGLES, std430) readonly
+    restrict buffer BvhTriangles {
     BvhTriangle bvh_triangles[];
 };
-#define BVH_PARAM
-#define BVH_ARG
 #define BVH_NODE(i) bvh_nodes[i]
 #define BVH_TRIANGLE(i) bvh_triangles[i]
+#endif
+#define BVH_PARAM
+#define BVH_ARG
 #define BVH_PRECISE precise
+#define BVH_INLINE
 #endif
 
 SHARED_BEGIN
 
 // x, or +-BVH_MIN_DIRECTION when x is smaller than that.
-SHARED_INLINE float bvh_nonzero(float x) {
+BVH_INLINE float bvh_nonzero(float x) {
     return abs(x) >= BVH_MIN_DIRECTION ? x : (x >= 0.0f ? BVH_MIN_DIRECTION : -BVH_MIN_DIRECTION);
 }
 
-SHARED_INLINE BvhRayState bvh_ray_state(BvhRay ray) {
+BVH_INLINE BvhRayState bvh_ray_state(BvhRay ray) {
     vec3 d = ray.direction;
     vec3 ad = abs(d);
     // The dominant axis becomes z; x and y follow it cyclically, swapped to keep the winding.
@@ -154,8 +193,8 @@ SHARED_INLINE BvhRayState bvh_ray_state(BvhRay ray) {
     }
     BvhRayState r;
     r.origin = ray.origin;
-    r.inv_direction = vec3(1.0f / bvh_nonzero(d.x), 1.0f / bvh_nonzero(d.y),
-                           1.0f / bvh_nonzero(d.z));
+    r.inv_direction =
+        vec3(1.0f / bvh_nonzero(d.x), 1.0f / bvh_nonzero(d.y), 1.0f / bvh_nonzero(d.z));
     r.shear = vec3(d[kx] / d[kz], d[ky] / d[kz], 1.0f / d[kz]);
     r.kx = kx;
     r.ky = ky;
@@ -165,7 +204,7 @@ SHARED_INLINE BvhRayState bvh_ray_state(BvhRay ray) {
 }
 
 // Slab test against [lo, hi] within [r.tmin, tmax]; entry is where the ray enters the box.
-SHARED_INLINE bool bvh_box_hit(vec3 lo, vec3 hi, BvhRayState r, float tmax, OUT(float) entry) {
+BVH_INLINE bool bvh_box_hit(vec3 lo, vec3 hi, BvhRayState r, float tmax, OUT(float) entry) {
     vec3 t0 = (lo - r.origin) * r.inv_direction;
     vec3 t1 = (hi - r.origin) * r.inv_direction;
     vec3 tn = min(t0, t1);
@@ -177,33 +216,35 @@ SHARED_INLINE bool bvh_box_hit(vec3 lo, vec3 hi, BvhRayState r, float tmax, OUT(
 }
 
 // The grid spacing of a node's quantised bounds, per axis.
-SHARED_INLINE vec3 bvh_node_scale(uint exponents) {
+BVH_INLINE vec3 bvh_node_scale(uint exponents) {
     return vec3(uintBitsToFloat((exponents & 0xffu) << 23),
                 uintBitsToFloat(((exponents >> 8) & 0xffu) << 23),
                 uintBitsToFloat(((exponents >> 16) & 0xffu) << 23));
 }
 
 // Child c's bounds, decoded from the node's grid (scale = bvh_node_scale(node.exponents)).
-SHARED_INLINE void bvh_child_bounds(BvhNode node, vec3 scale, uint c, OUT(vec3) lo, OUT(vec3) hi) {
+BVH_INLINE void bvh_child_bounds(BvhNode node, vec3 scale, uint c, OUT(vec3) lo, OUT(vec3) hi) {
     uint shift = 8u * c;
     lo = node.origin + vec3((uvec3(node.lo) >> shift) & 0xffu) * scale;
     hi = node.origin + vec3((uvec3(node.hi) >> shift) & 0xffu) * scale;
 }
 
 // Slab test against child c's bounds.
-SHARED_INLINE bool bvh_child_hit(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax,
-                                 OUT(float) entry) {
+BVH_INLINE bool bvh_child_hit(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax,
+                              OUT(float) entry) {
     vec3 lo;
     vec3 hi;
     bvh_child_bounds(node, scale, c, lo, hi);
     return bvh_box_hit(lo, hi, r, tmax, entry);
 }
 
-SHARED_INLINE bool bvh_is_leaf(uint ref) { return (ref & BVH_LEAF_BIT) != 0u; }
+BVH_INLINE bool bvh_is_leaf(uint ref) {
+    return (ref & BVH_LEAF_BIT) != 0u;
+}
 
 // Watertight ray-triangle test; on a hit in (r.tmin, tmax) sets t and the barycentrics.
-SHARED_INLINE bool bvh_triangle_hit(BvhTriangle tri, BvhRayState r, float tmax, OUT(float) t,
-                                    OUT(vec2) barycentrics) {
+BVH_INLINE bool bvh_triangle_hit(BvhTriangle tri, BvhRayState r, float tmax, OUT(float) t,
+                                 OUT(vec2) barycentrics) {
     // The vertices relative to the origin, sheared so that the ray runs along +z.
     vec3 a = vec3(tri.v0) - r.origin;
     vec3 b = vec3(tri.v1) - r.origin;
@@ -232,8 +273,8 @@ SHARED_INLINE bool bvh_triangle_hit(BvhTriangle tri, BvhRayState r, float tmax, 
 }
 
 // Intersects the triangles [first, first + count); any_hit stops at the first one found.
-SHARED_INLINE bool bvh_leaf_hit(BVH_PARAM uint first, uint count, BvhRayState r, bool any_hit,
-                                INOUT(BvhHit) hit) {
+BVH_INLINE bool bvh_leaf_hit(BVH_PARAM uint first, uint count, BvhRayState r, bool any_hit,
+                             INOUT(BvhHit) hit) {
     bool found = false;
     for (uint i = first; i < first + count; ++i) {
         float t;
@@ -250,8 +291,8 @@ SHARED_INLINE bool bvh_leaf_hit(BVH_PARAM uint first, uint count, BvhRayState r,
 }
 
 // Puts the child with the smaller entry distance first.
-SHARED_INLINE void bvh_order(INOUT(float) entry_a, INOUT(uint) ref_a, INOUT(float) entry_b,
-                             INOUT(uint) ref_b) {
+BVH_INLINE void bvh_order(INOUT(float) entry_a, INOUT(uint) ref_a, INOUT(float) entry_b,
+                          INOUT(uint) ref_b) {
     if (entry_b < entry_a) {
         float entry = entry_a;
         uint ref = ref_a;
@@ -263,7 +304,7 @@ SHARED_INLINE void bvh_order(INOUT(float) entry_a, INOUT(uint) ref_a, INOUT(floa
 }
 
 // Child c's entry distance, or FLOAT_MAX when the ray misses it (or it is an unused slot).
-SHARED_INLINE float bvh_child_entry(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax) {
+BVH_INLINE float bvh_child_entry(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax) {
     float entry;
     bool hit = bvh_child_hit(node, scale, c, r, tmax, entry);
     return hit && node.children[c] != BVH_LEAF_BIT ? entry : FLOAT_MAX;

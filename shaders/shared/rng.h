@@ -15,7 +15,9 @@ const uint RNG_PRIME_4 = 668265263u;
 const uint RNG_PRIME_5 = 374761393u;
 
 // Rotate left by r bits (0 < r < 32).
-SHARED_INLINE uint rng_rotl(uint x, uint r) { return (x << r) | (x >> (32u - r)); }
+SHARED_INLINE uint rng_rotl(uint x, uint r) {
+    return (x << r) | (x >> (32u - r));
+}
 
 // Absorb one 32-bit word into the running hash.
 SHARED_INLINE uint rng_absorb(uint h, uint word) {
@@ -43,15 +45,19 @@ SHARED_INLINE uint rng_hash(uint seed, uint pixel, uint sample_index, uint bounc
 }
 
 // The top 24 bits as a float in [0, 1): exactly representable, never 1.
-SHARED_INLINE float rng_to_float(uint h) { return float(h >> 8u) * (1.0f / 16777216.0f); }
+SHARED_INLINE float rng_to_float(uint h) {
+    return float(h >> 8u) * (1.0f / 16777216.0f);
+}
 
 // One uniform number in [0, 1).
-SHARED_INLINE float rng_float(uint seed, uint pixel, uint sample_index, uint bounce, uint dimension) {
+SHARED_INLINE float rng_float(uint seed, uint pixel, uint sample_index, uint bounce,
+                              uint dimension) {
     return rng_to_float(rng_hash(seed, pixel, sample_index, bounce, dimension));
 }
 
 // Two uniform numbers in [0, 1)^2 from dimensions `dimension` and `dimension + 1`.
-SHARED_INLINE vec2 rng_float2(uint seed, uint pixel, uint sample_index, uint bounce, uint dimension) {
+SHARED_INLINE vec2 rng_float2(uint seed, uint pixel, uint sample_index, uint bounce,
+                              uint dimension) {
     return vec2(rng_float(seed, pixel, sample_index, bounce, dimension),
                 rng_float(seed, pixel, sample_index, bounce, dimension + 1u));
 }

@@ -32,10 +32,14 @@ SHARED_INLINE Frame frame_from_normal(vec3 n) {
 }
 
 // World to local: z along the frame's normal.
-SHARED_INLINE vec3 frame_to_local(Frame f, vec3 v) { return vec3(dot(v, f.t), dot(v, f.b), dot(v, f.n)); }
+SHARED_INLINE vec3 frame_to_local(Frame f, vec3 v) {
+    return vec3(dot(v, f.t), dot(v, f.b), dot(v, f.n));
+}
 
 // Local to world.
-SHARED_INLINE vec3 frame_to_world(Frame f, vec3 v) { return v.x * f.t + v.y * f.b + v.z * f.n; }
+SHARED_INLINE vec3 frame_to_world(Frame f, vec3 v) {
+    return v.x * f.t + v.y * f.b + v.z * f.n;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Spheres, hemispheres, cones
@@ -47,19 +51,31 @@ SHARED_INLINE vec3 spherical_direction(float cos_theta, float phi) {
 }
 
 // Uniform over the whole sphere.
-SHARED_INLINE vec3 sample_uniform_sphere(vec2 u) { return spherical_direction(1.0f - 2.0f * u.x, 2.0f * PI * u.y); }
+SHARED_INLINE vec3 sample_uniform_sphere(vec2 u) {
+    return spherical_direction(1.0f - 2.0f * u.x, 2.0f * PI * u.y);
+}
 
-SHARED_INLINE float uniform_sphere_pdf() { return 0.25f * INV_PI; }
+SHARED_INLINE float uniform_sphere_pdf() {
+    return 0.25f * INV_PI;
+}
 
 // Uniform over the hemisphere z > 0 (z = 1 - u.x lies in (0, 1]).
-SHARED_INLINE vec3 sample_uniform_hemisphere(vec2 u) { return spherical_direction(1.0f - u.x, 2.0f * PI * u.y); }
+SHARED_INLINE vec3 sample_uniform_hemisphere(vec2 u) {
+    return spherical_direction(1.0f - u.x, 2.0f * PI * u.y);
+}
 
-SHARED_INLINE float uniform_hemisphere_pdf(vec3 w) { return w.z > 0.0f ? INV_2PI : 0.0f; }
+SHARED_INLINE float uniform_hemisphere_pdf(vec3 w) {
+    return w.z > 0.0f ? INV_2PI : 0.0f;
+}
 
 // Cosine-weighted over z > 0 (Malley: uniform on the disk, projected up).
-SHARED_INLINE vec3 sample_cosine_hemisphere(vec2 u) { return spherical_direction(sqrt(1.0f - u.x), 2.0f * PI * u.y); }
+SHARED_INLINE vec3 sample_cosine_hemisphere(vec2 u) {
+    return spherical_direction(sqrt(1.0f - u.x), 2.0f * PI * u.y);
+}
 
-SHARED_INLINE float cosine_hemisphere_pdf(vec3 w) { return max(w.z, 0.0f) * INV_PI; }
+SHARED_INLINE float cosine_hemisphere_pdf(vec3 w) {
+    return max(w.z, 0.0f) * INV_PI;
+}
 
 // Uniform over the cone of directions with cos(theta) >= cos_theta_max (< 1) around +z.
 SHARED_INLINE vec3 sample_uniform_cone(vec2 u, float cos_theta_max) {
@@ -110,9 +126,13 @@ SHARED_INLINE vec3 sample_triangle_point(vec3 p0, vec3 p1, vec3 p2, vec2 u) {
     return b.x * p0 + b.y * p1 + b.z * p2;
 }
 
-SHARED_INLINE float triangle_area(vec3 p0, vec3 p1, vec3 p2) { return 0.5f * length(cross(p1 - p0, p2 - p0)); }
+SHARED_INLINE float triangle_area(vec3 p0, vec3 p1, vec3 p2) {
+    return 0.5f * length(cross(p1 - p0, p2 - p0));
+}
 
-SHARED_INLINE float uniform_triangle_pdf(vec3 p0, vec3 p1, vec3 p2) { return 1.0f / triangle_area(p0, p1, p2); }
+SHARED_INLINE float uniform_triangle_pdf(vec3 p0, vec3 p1, vec3 p2) {
+    return 1.0f / triangle_area(p0, p1, p2);
+}
 
 // An area density seen from a point at squared distance d2, hit at cosine cos_light: solid angle.
 SHARED_INLINE float pdf_area_to_solid_angle(float pdf_area, float distance_sq, float cos_light) {
@@ -165,7 +185,9 @@ SHARED_INLINE float ggx_reflection_pdf(vec3 wo, vec3 wi, float alpha) {
 }
 
 // The mirror of wo about the microfacet normal h.
-SHARED_INLINE vec3 reflect_about(vec3 wo, vec3 h) { return 2.0f * dot(wo, h) * h - wo; }
+SHARED_INLINE vec3 reflect_about(vec3 wo, vec3 h) {
+    return 2.0f * dot(wo, h) * h - wo;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Multiple importance sampling

@@ -13,6 +13,8 @@
 #include <string>
 
 #include "skeleton/skeleton.h"
+#include "skeleton/voxelize.h"
+#include "tests/skeleton/scenes.h"
 #include "tests/skeleton/volumes.h"
 
 namespace {
@@ -28,6 +30,23 @@ testing::Volume make(const std::string& name, int n) {
     if (name == "blobs") return testing::random_blobs(n, 1, 24);
     std::fprintf(stderr, "unknown volume %s\n", name.c_str());
     std::exit(2);
+}
+
+// Seconds to voxelize a triangle room with boxes on the floor at n voxels (solid test and
+// the selection of the camera's component), on the given threads.
+double voxelize_seconds(int n, int threads) {
+    std::vector<glm::vec3> tris;
+    testing::add_box(tris, {0, 0, 0}, {4, 3, 4});
+    testing::add_box(tris, {0.3f, 0, 0.3f}, {1.2f, 1, 1.2f});
+    testing::add_box(tris, {2.0f, 0, 0.6f}, {3.6f, 1.2f, 2.0f});
+    testing::add_box(tris, {1.0f, 0, 2.7f}, {2.0f, 0.7f, 3.6f});
+    const auto start = std::chrono::steady_clock::now();
+    const VoxelGrid grid = make_grid(tris, n);
+    WorkerPool pool(threads);
+    const std::vector<uint8_t> solid = voxelize_solid(grid, tris, pool);
+    const VoidSelection selection = select_void(grid, solid, std::vector<glm::vec3>{{3.0f, 2.0f, 3.0f}});
+    if (selection.void_voxels == 0) std::fprintf(stderr, "voxelize: no void\n");
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 double peak_mib() {
@@ -55,7 +74,8 @@ int main(int argc, char** argv) {
         if (arg == "--online") options.online = true;
         else if (arg == "--squares") options.max_over_squares = true;
         else if (arg == "--betti") options.compute_betti = true;
-        else if (arg == "--cpu") cpu = true;
+        else if (arg == "--cpu") cpu = true, options.overlap = false;
+        else if (arg == "--no-overlap") options.overlap = false;
         else if (arg == "--threads" && a + 1 < argc) options.threads = std::atoi(argv[++a]);
         else if (arg == "--repeat" && a + 1 < argc) repeat = std::atoi(argv[++a]);
         else if (arg == "--void-out" && a + 1 < argc) void_out = argv[++a];
@@ -67,14 +87,15 @@ int main(int argc, char** argv) {
     if (!void_out.empty()) {
         std::ofstream(void_out, std::ios::binary).write(reinterpret_cast<const char*>(volume.void_mask.data()), static_cast<std::streamsize>(volume.void_mask.size()));
     }
-    std::printf("volume\tgrid\tvoid_voxels\tcomplex\tdates\tdistance\tloc1\tcollapse\tgraph\tnode_grid\tskeleton\tnodes\tedges\titerations\tpeak_mib\tbetti\n");
+    const double voxelize = voxelize_seconds(size, options.threads);
+    std::printf("volume\tgrid\tvoid_voxels\tvoxelize\tcomplex\tdates\tdistance\tloc1\tcollapse\tgraph\tnode_grid\tskeleton\tnodes\tedges\titerations\tpeak_mib\tbetti\n");
     for (int r = 0; r < repeat; ++r) {
         const Result result = build_skeleton_from_void(volume.grid, volume.void_mask, options);
         const StageSeconds& t = cpu ? result.stats.cpu_seconds : result.stats.seconds;
         const glm::ivec3 d = result.grid.dims;
-        std::printf("%s\t%dx%dx%d\t%llu\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\t%zu\t%u+%u\t%.0f\t%s\n",
+        std::printf("%s\t%dx%dx%d\t%llu\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\t%zu\t%u+%u\t%.0f\t%s\n",
                     name.c_str(), d.x, d.y, d.z, static_cast<unsigned long long>(result.stats.void_voxels),
-                    t.complex, t.dates, t.distance, t.loc1, t.collapse, t.graph, t.node_grid, t.skeleton(),
+                    voxelize, t.complex, t.dates, t.distance, t.loc1, t.collapse, t.graph, t.node_grid, t.skeleton,
                     result.graph.nodes.size(), result.graph.edges.size(), result.stats.date_iterations,
                     result.stats.thin_iterations, peak_mib(),
                     options.compute_betti

@@ -16,7 +16,7 @@ namespace vkskel::test {
 namespace {
 
 const std::vector<std::string> SCENES = {"cornell-box", "door", "corridor", "glossy"};
-const std::string RENDER = " --width 64 --spp 64 --sampling brdf --quiet";
+const std::string RENDER = " --width 64 --sampling brdf --quiet";
 const int BLOCK = 8;
 // Per comparison; with a handful of comparisons the suite's false-alarm rate stays below 1e-4.
 const double ALPHA = 1e-5;
@@ -25,15 +25,33 @@ std::string scene_path(const std::string& name) {
     return std::string(VKSKEL_SCENES_DIR) + "/" + name + ".gltf";
 }
 
-Image reference(const std::string& name) {
-    return read_exr(std::string(VKSKEL_TEST_DATA) + "/references/" + name + ".exr");
+// An image and the samples per pixel it has.
+struct Render {
+    Image image;
+    uint32_t spp = 0;
+};
+
+Render read_render(const std::string& path) {
+    Render r;
+    ImageMetadata meta;
+    r.image = read_exr(path, &meta);
+    r.spp = meta.spp;
+    return r;
 }
 
-Image render(const TempDir& dir, const std::string& scene, const std::string& options) {
+Render reference(const std::string& name) {
+    return read_render(std::string(VKSKEL_TEST_DATA) + "/references/" + name + ".exr");
+}
+
+Render render(const TempDir& dir, const std::string& scene, const std::string& options) {
     std::string out = dir.file("render.exr");
     RunResult run = run_vkskel("--scene " + scene + " --out " + out + RENDER + " " + options);
     EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
-    return read_exr(out);
+    return read_render(out);
+}
+
+Comparison compare(const Render& test, const Render& ref) {
+    return compare_images(test.image, test.spp, ref.image, ref.spp, BLOCK);
 }
 
 // A copy of the scene whose every emission is scaled by `factor` (through the strength).
@@ -41,8 +59,10 @@ std::string scaled_emission_copy(const TempDir& dir, const std::string& name, do
     std::ifstream in(scene_path(name));
     nlohmann::json gltf = nlohmann::json::parse(in);
     for (auto& material : gltf["materials"]) {
+        if (!material.contains("emissiveFactor")) continue;
         auto& ext = material["extensions"]["KHR_materials_emissive_strength"];
-        ext["emissiveStrength"] = ext.value("emissiveStrength", 1.0) * factor;
+        double strength = ext.is_object() ? ext.value("emissiveStrength", 1.0) : 1.0;
+        ext["emissiveStrength"] = strength * factor;
     }
     std::string path = dir.file(name + "-scaled.gltf");
     std::ofstream(path) << gltf.dump();
@@ -53,7 +73,7 @@ class SceneImage : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SceneImage, MatchesReference) {
     TempDir dir;
-    Comparison c = compare_images(render(dir, scene_path(GetParam()), "--seed 7"), reference(GetParam()), BLOCK);
+    Comparison c = compare(render(dir, scene_path(GetParam()), "--seed 7 --spp 64"), reference(GetParam()));
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
@@ -62,22 +82,22 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SceneImage, ::testing::ValuesIn(SCENES));
 TEST(ImageTest, EmissionScaledBy105Fails) {
     TempDir dir;
     std::string scaled = scaled_emission_copy(dir, "cornell-box", 1.05);
-    Comparison c = compare_images(render(dir, scaled, "--seed 7"), reference("cornell-box"), BLOCK);
+    Comparison c = compare(render(dir, scaled, "--seed 7 --spp 64"), reference("cornell-box"));
     EXPECT_LT(c.p_value, ALPHA) << c.describe();
 }
 
 TEST(ImageTest, NeeOffAgreesWithReference) {
     TempDir dir;
-    Image image = render(dir, scene_path("cornell-box"), "--seed 11 --no-nee --spp 256");
-    Comparison c = compare_images(image, reference("cornell-box"), BLOCK);
+    Comparison c = compare(render(dir, scene_path("cornell-box"), "--seed 11 --no-nee --spp 256"),
+                           reference("cornell-box"));
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
 TEST(ImageTest, SameSeedSameImage) {
     TempDir dir;
-    Image a = render(dir, scene_path("glossy"), "--seed 3 --spp 4");
-    Image b = render(dir, scene_path("glossy"), "--seed 3 --spp 4");
-    Image c = render(dir, scene_path("glossy"), "--seed 4 --spp 4");
+    Image a = render(dir, scene_path("glossy"), "--seed 3 --spp 4").image;
+    Image b = render(dir, scene_path("glossy"), "--seed 3 --spp 4").image;
+    Image c = render(dir, scene_path("glossy"), "--seed 4 --spp 4").image;
     EXPECT_EQ(a.rgb, b.rgb);
     EXPECT_NE(a.rgb, c.rgb);
 }

@@ -69,7 +69,9 @@ TEST(Curvilinear, KeptEdgesFollowTheRule) {
             continue;
         }
         EXPECT_EQ(kept, death - birth > p.maps.decenter(p.grid.coords(i)) + birth);
-        if (death == birth) EXPECT_FALSE(kept);
+        if (death == birth) {
+            EXPECT_FALSE(kept);
+        }
     }
     EXPECT_GT(immortal, 0u);
 }

@@ -2,6 +2,7 @@
 // Synthetic void volumes for the skeleton tests: each comes with the Betti numbers its void
 // must have. A volume's outer layer of voxels is solid (the walls), and the outside of the grid
 // is never void, as in a voxelized scene.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -91,7 +92,7 @@ inline Volume four_pillars(int n) {
 // A flat maze of 3-voxel corridors: an outer loop split by a cross corridor (two loops), plus
 // a dead end.
 inline Volume corridor_maze(int n) {
-    const int w = 3;
+    const int w = std::max(3, n / 16);
     return make_volume("corridor maze", {n, 2 + w + 2, n}, {1, 2, 0}, [=](int x, int y, int z) {
         if (y < 2 || y >= 2 + w) return false;
         const int lo = 2, hi = n - 3 - w;

@@ -119,9 +119,12 @@ std::vector<Category> pool(std::vector<Category> categories) {
 
 // The worst categories, for a failure message.
 std::string describe_worst(std::vector<Category> categories, const Grid2D& grid) {
-    auto contribution = [](const Category& c) { return (c.observed - c.expected) * (c.observed - c.expected) / c.expected; };
-    std::sort(categories.begin(), categories.end(),
-              [&](const Category& a, const Category& b) { return contribution(a) > contribution(b); });
+    auto contribution = [](const Category& c) {
+        return (c.observed - c.expected) * (c.observed - c.expected) / c.expected;
+    };
+    std::sort(categories.begin(), categories.end(), [&](const Category& a, const Category& b) {
+        return contribution(a) > contribution(b);
+    });
     std::ostringstream out;
     for (std::size_t k = 0; k < std::min<std::size_t>(5, categories.size()); ++k) {
         const Category& c = categories[k];
@@ -208,13 +211,16 @@ double regularized_gamma_q(double a, double x) {
     return std::exp(log_prefactor) * h;
 }
 
-double chi2_survival(double statistic, int dof) { return regularized_gamma_q(0.5 * dof, 0.5 * statistic); }
+double chi2_survival(double statistic, int dof) {
+    return regularized_gamma_q(0.5 * dof, 0.5 * statistic);
+}
 
 double sidak_significance(double significance, int test_count) {
     return 1.0 - std::pow(1.0 - significance, 1.0 / test_count);
 }
 
-std::vector<double> integrate_cells(const PointDensity& pdf, const Grid2D& grid, const Chi2Options& options) {
+std::vector<double> integrate_cells(const PointDensity& pdf, const Grid2D& grid,
+                                    const Chi2Options& options) {
     Quadrature base = gauss_legendre(options.quadrature_points);
     glm::dvec2 size = (grid.hi - grid.lo) / glm::dvec2(grid.nx, grid.ny);
     std::vector<double> mass(std::size_t(grid.nx) * grid.ny, 0.0);
@@ -254,9 +260,14 @@ Chi2Result chi2_test_cells(const PointSampler& sampler, const CellMass& mass, co
         }
     }
     categories.push_back({n * std::max(0.0, 1.0 - result.mass), double(h.rejected), -1});
-    // A sample where the density is zero, or off the grid, fails outright.
+    // A sample where the density is zero, or off the grid, fails outright; so does a density
+    // whose integral exceeds 1 by more than the quadrature's error.
     if (h.outside > 0) {
         result.message = std::to_string(h.outside) + " samples outside the domain";
+        return result;
+    }
+    if (result.mass > 1.0 + options.mass_tolerance) {
+        result.message = "the density integrates to " + std::to_string(result.mass) + " > 1";
         return result;
     }
     for (const Category& c : categories) {
@@ -273,9 +284,9 @@ Chi2Result chi2_test_cells(const PointSampler& sampler, const CellMass& mass, co
     result.p_value = result.dof > 0 ? chi2_survival(result.statistic, result.dof) : 1.0;
     result.passed = result.p_value >= result.threshold;
     std::ostringstream out;
-    out << "chi2 " << result.statistic << " dof " << result.dof << " p " << result.p_value << " threshold "
-        << result.threshold << " mass " << result.mass << " rejected " << result.rejected << "; worst:"
-        << describe_worst(kept, grid);
+    out << "chi2 " << result.statistic << " dof " << result.dof << " p " << result.p_value
+        << " threshold " << result.threshold << " mass " << result.mass << " rejected "
+        << result.rejected << "; worst:" << describe_worst(kept, grid);
     result.message = out.str();
     return result;
 }
@@ -296,8 +307,8 @@ Grid2D sphere_grid(int cos_theta_cells, int phi_cells) {
     return grid;
 }
 
-Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionDensity& pdf, const Grid2D& grid,
-                            const Chi2Options& options) {
+Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionDensity& pdf,
+                            const Grid2D& grid, const Chi2Options& options) {
     // d(omega) = d(cos theta) d(phi): the solid-angle density is the density of the grid's domain.
     PointSampler points = [&](UniformSource& source) -> std::optional<glm::dvec2> {
         std::optional<glm::vec3> w = sampler(source);
@@ -308,7 +319,8 @@ Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionDens
     return chi2_test_2d(points, density, grid, options);
 }
 
-double integrate_sphere(const DirectionDensity& pdf, const Grid2D& grid, const Chi2Options& options) {
+double integrate_sphere(const DirectionDensity& pdf, const Grid2D& grid,
+                        const Chi2Options& options) {
     PointDensity density = [&](glm::dvec2 p) { return pdf(sphere_point(p)); };
     std::vector<double> masses = integrate_cells(density, grid, options);
     double total = 0.0;

@@ -41,10 +41,11 @@ struct Grid2D {
 struct Chi2Options {
     std::int64_t samples = 1'000'000;
     std::uint64_t seed = 1;
-    double significance = 0.01;  // family-wise, before the Šidák correction
-    int test_count = 1;          // the number of tests sharing that significance
+    double significance = 0.01;    // family-wise, before the Šidák correction
+    int test_count = 1;            // the number of tests sharing that significance
     int quadrature_intervals = 3;  // per cell and dimension (composite Gauss-Legendre)
     int quadrature_points = 5;     // Gauss-Legendre nodes per interval
+    double mass_tolerance = 1e-3;  // a density integrating to more than 1 + this fails
 };
 
 struct Chi2Result {
@@ -52,10 +53,10 @@ struct Chi2Result {
     double statistic = 0.0;
     int dof = 0;
     double p_value = 0.0;
-    double threshold = 0.0;   // the Šidák-corrected significance the p-value must reach
-    double mass = 0.0;        // the density integrated over the grid
+    double threshold = 0.0;     // the Šidák-corrected significance the p-value must reach
+    double mass = 0.0;          // the density integrated over the grid
     std::int64_t rejected = 0;  // samples the sampler did not produce
-    std::string message;      // why it failed, with the worst cells
+    std::string message;        // why it failed, with the worst cells
 };
 
 // A point of the domain, or nothing when the sampler rejects the sample.
@@ -77,7 +78,8 @@ double chi2_survival(double statistic, int dof);
 double sidak_significance(double significance, int test_count);
 
 // The mass of every cell of the grid, integrating the density numerically.
-std::vector<double> integrate_cells(const PointDensity& pdf, const Grid2D& grid, const Chi2Options& options);
+std::vector<double> integrate_cells(const PointDensity& pdf, const Grid2D& grid,
+                                    const Chi2Options& options);
 
 // The test on a 2D domain, with the cells' masses given.
 Chi2Result chi2_test_cells(const PointSampler& sampler, const CellMass& mass, const Grid2D& grid,
@@ -92,11 +94,12 @@ Chi2Result chi2_test_2d(const PointSampler& sampler, const PointDensity& pdf, co
 Grid2D sphere_grid(int cos_theta_cells, int phi_cells);
 
 // The test of a direction sampler on the sphere against its solid-angle density.
-Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionDensity& pdf, const Grid2D& grid,
-                            const Chi2Options& options);
+Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionDensity& pdf,
+                            const Grid2D& grid, const Chi2Options& options);
 
 // The solid-angle density integrated over the whole sphere (1 for a sampler that never fails).
-double integrate_sphere(const DirectionDensity& pdf, const Grid2D& grid, const Chi2Options& options);
+double integrate_sphere(const DirectionDensity& pdf, const Grid2D& grid,
+                        const Chi2Options& options);
 
 // Prints the result's summary to stderr when the environment sets VKSKEL_CHI2_VERBOSE, so the
 // p-values of passing tests can be inspected too.

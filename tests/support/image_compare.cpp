@@ -1,5 +1,6 @@
 #include "support/image_compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +26,15 @@ BlockSum block_sum(const Image& image, int bx, int by, int block, int channel) {
     return sum;
 }
 
+// The test's variance per pixel: its own, or the reference's scaled to the test's spp.
+Image with_better_variance(const Image& test, uint32_t test_spp, const Image& ref, uint32_t ref_spp) {
+    Image v = test;
+    double scale = double(ref_spp) / double(std::max(test_spp, 1u));
+    for (size_t i = 0; i < v.variance.size(); ++i)
+        v.variance[i] = float(std::max(double(test.variance[i]), scale * ref.variance[i]));
+    return v;
+}
+
 }  // namespace
 
 std::string Comparison::describe() const {
@@ -40,11 +50,13 @@ double image_mean(const Image& image) {
     return image.rgb.empty() ? 0 : sum / double(image.rgb.size());
 }
 
-Comparison compare_images(const Image& test, const Image& ref, int block) {
-    if (test.width != ref.width || test.height != ref.height)
+Comparison compare_images(const Image& test_image, uint32_t test_spp, const Image& ref,
+                          uint32_t ref_spp, int block) {
+    if (test_image.width != ref.width || test_image.height != ref.height)
         throw std::runtime_error("compare_images: sizes differ");
-    if (test.variance.empty() || ref.variance.empty())
+    if (test_image.variance.empty() || ref.variance.empty())
         throw std::runtime_error("compare_images: an image has no variance layer");
+    Image test = with_better_variance(test_image, test_spp, ref, ref_spp);
     Comparison c;
     for (int by = 0; by < int(test.height) / block; ++by)
         for (int bx = 0; bx < int(test.width) / block; ++bx)
@@ -62,7 +74,7 @@ Comparison compare_images(const Image& test, const Image& ref, int block) {
             }
     c.p_value = c.dof ? stats::chi2_survival(c.statistic, c.dof) : 1.0;
     double ref_mean = image_mean(ref);
-    c.mean_ratio = ref_mean > 0 ? image_mean(test) / ref_mean : 1.0;
+    c.mean_ratio = ref_mean > 0 ? image_mean(test_image) / ref_mean : 1.0;
     return c;
 }
 

@@ -46,14 +46,17 @@ std::vector<NamedMaterial> test_materials() {
         {"black dielectric", make_material(vec3(0.0f), 0.0f, 0.4f)},
         {"rough metal", make_material(vec3(0.95f, 0.64f, 0.54f), 1.0f, 0.5f)},
         {"glossy metal", make_material(vec3(0.9f), 1.0f, 0.25f)},
-        {"mixed", make_material(vec3(0.6f, 0.8f, 0.2f), 0.4f, 0.45f, 0.6f, vec3(1.0f, 0.6f, 0.3f), 1.8f)},
+        {"mixed",
+         make_material(vec3(0.6f, 0.8f, 0.2f), 0.4f, 0.45f, 0.6f, vec3(1.0f, 0.6f, 0.3f), 1.8f)},
     };
 }
 
 // Normal, oblique and grazing viewing directions.
 const float kCosines[] = {1.0f, 0.6f, 0.15f};
 
-vec3 view_direction(float cos_theta) { return spherical_direction(cos_theta, 1.1f); }
+vec3 view_direction(float cos_theta) {
+    return spherical_direction(cos_theta, 1.1f);
+}
 
 Chi2Options chi2_options(std::uint64_t seed) {
     Chi2Options options;
@@ -64,14 +67,18 @@ Chi2Options chi2_options(std::uint64_t seed) {
     return options;
 }
 
-vkskel::stats::Grid2D sphere_grid() { return vkskel::stats::sphere_grid(40, 80); }
+vkskel::stats::Grid2D sphere_grid() {
+    return vkskel::stats::sphere_grid(40, 80);
+}
 
 // The chi-square test of a direction sampler (nothing when pdf = 0) against its pdf.
 Chi2Result chi2_sampler(const std::function<std::optional<glm::vec3>(vec3)>& sample,
-                        const std::function<float(vec3)>& pdf, std::uint64_t seed, const std::string& label) {
+                        const std::function<float(vec3)>& pdf, std::uint64_t seed,
+                        const std::string& label) {
     auto sampler = [&](UniformSource& source) { return sample(source.next3()); };
     auto density = [&](glm::vec3 w) { return double(pdf(w)); };
-    Chi2Result r = vkskel::stats::chi2_test_sphere(sampler, density, sphere_grid(), chi2_options(seed));
+    Chi2Result r =
+        vkskel::stats::chi2_test_sphere(sampler, density, sphere_grid(), chi2_options(seed));
     vkskel::stats::print_if_verbose(r, label);
     return r;
 }
@@ -80,17 +87,20 @@ Chi2Result chi2_sampler(const std::function<std::optional<glm::vec3>(vec3)>& sam
 double integrate(const std::function<double(vec3)>& f) {
     Chi2Options options;
     options.quadrature_intervals = 2;
-    return vkskel::stats::integrate_sphere([&](glm::vec3 w) { return f(w); }, sphere_grid(), options);
+    return vkskel::stats::integrate_sphere([&](glm::vec3 w) { return f(w); }, sphere_grid(),
+                                           options);
 }
 
 // The directional albedo of one channel, by quadrature: the integral of f cos.
 double albedo_quadrature(const Material& m, vec3 wo, int channel) {
-    return integrate([&](vec3 wi) { return double(brdf_eval(m, wo, wi)[channel]) * std::max(0.0f, wi.z); });
+    return integrate(
+        [&](vec3 wi) { return double(brdf_eval(m, wo, wi)[channel]) * std::max(0.0f, wi.z); });
 }
 
 // ... and of all three.
 dvec3 albedo_quadrature(const Material& m, vec3 wo) {
-    return dvec3(albedo_quadrature(m, wo, 0), albedo_quadrature(m, wo, 1), albedo_quadrature(m, wo, 2));
+    return dvec3(albedo_quadrature(m, wo, 0), albedo_quadrature(m, wo, 1),
+                 albedo_quadrature(m, wo, 2));
 }
 
 // The directional albedo by sampling: mean and standard error of the sample weights.
@@ -99,7 +109,8 @@ struct Estimate {
     dvec3 error{0.0};
 };
 
-Estimate albedo_sampled(const std::function<vec3(vec3)>& weight_of, int samples, std::uint64_t seed) {
+Estimate albedo_sampled(const std::function<vec3(vec3)>& weight_of, int samples,
+                        std::uint64_t seed) {
     UniformSource source(seed);
     dvec3 sum(0.0), sum2(0.0);
     for (int k = 0; k < samples; ++k) {
@@ -109,7 +120,8 @@ Estimate albedo_sampled(const std::function<vec3(vec3)>& weight_of, int samples,
     }
     Estimate e;
     e.mean = sum / double(samples);
-    e.error = glm::sqrt(glm::max(sum2 / double(samples) - e.mean * e.mean, dvec3(0.0)) / double(samples));
+    e.error =
+        glm::sqrt(glm::max(sum2 / double(samples) - e.mean * e.mean, dvec3(0.0)) / double(samples));
     return e;
 }
 
@@ -118,12 +130,15 @@ Estimate albedo_sampled(const std::function<vec3(vec3)>& weight_of, int samples,
 dvec3 reference_brdf(const Material& m, vec3 wo_f, vec3 wi_f) {
     dvec3 wo(wo_f), wi(wi_f);
     if (wo.z <= 0.0 || wi.z <= 0.0) return dvec3(0.0);
-    double metallic = m.params.x, alpha = std::max(double(m.params.y) * m.params.y, 1e-3), ior = m.params.z;
+    double metallic = m.params.x, alpha = std::max(double(m.params.y) * m.params.y, 1e-3),
+           ior = m.params.z;
     dvec3 base(m.base_color.x, m.base_color.y, m.base_color.z);
     dvec3 h = glm::normalize(wo + wi);
     double a2 = alpha * alpha;
     double d = a2 / (std::numbers::pi * std::pow(h.z * h.z * (a2 - 1.0) + 1.0, 2.0));
-    auto lambda = [&](dvec3 w) { return 0.5 * (std::sqrt(1.0 + a2 * (1.0 - w.z * w.z) / (w.z * w.z)) - 1.0); };
+    auto lambda = [&](dvec3 w) {
+        return 0.5 * (std::sqrt(1.0 + a2 * (1.0 - w.z * w.z) / (w.z * w.z)) - 1.0);
+    };
     double spec = d / (1.0 + lambda(wo) + lambda(wi)) / (4.0 * wo.z * wi.z);
     double fw = std::pow(1.0 - glm::dot(wo, h), 5.0);
     double specular = m.specular.w;
@@ -183,7 +198,8 @@ TEST(Brdf, MatchesTheTextbookEvaluation) {
             dvec3 expected = reference_brdf(nm.material, wo, wi);
             vec3 f = brdf_eval(nm.material, wo, wi);
             for (int c = 0; c < 3; ++c) {
-                ASSERT_NEAR(f[c], expected[c], 2e-4 * expected[c] + 1e-7) << nm.name << " channel " << c;
+                ASSERT_NEAR(f[c], expected[c], 2e-4 * expected[c] + 1e-7)
+                    << nm.name << " channel " << c;
             }
         }
     }
@@ -232,8 +248,10 @@ TEST(Brdf, SpecularZeroIsLambert) {
 
 TEST(Brdf, LobeProbabilities) {
     vec3 wo = normalize(vec3(0.3f, 0.0f, 0.8f));
-    EXPECT_EQ(brdf_specular_probability(brdf_params(make_material(vec3(0.5f), 1.0f, 0.3f)), wo), 1.0f);
-    EXPECT_EQ(brdf_specular_probability(brdf_params(make_material(vec3(0.0f), 0.0f, 0.3f)), wo), 1.0f);
+    EXPECT_EQ(brdf_specular_probability(brdf_params(make_material(vec3(0.5f), 1.0f, 0.3f)), wo),
+              1.0f);
+    EXPECT_EQ(brdf_specular_probability(brdf_params(make_material(vec3(0.0f), 0.0f, 0.3f)), wo),
+              1.0f);
     for (const NamedMaterial& nm : test_materials()) {
         float ps = brdf_specular_probability(brdf_params(nm.material), wo);
         EXPECT_GE(ps, 0.0f);
@@ -255,8 +273,9 @@ TEST(BrdfSampling, ChiSquareAgainstThePdf) {
         for (float cos_o : kCosines) {
             vec3 wo = view_direction(cos_o);
             std::string label = nm.name + " cos_o " + std::to_string(cos_o);
-            Chi2Result r = chi2_sampler([&](vec3 u) { return brdf_direction(nm.material, wo, u); },
-                                        [&](vec3 wi) { return brdf_pdf(nm.material, wo, wi); }, seed++, label);
+            Chi2Result r =
+                chi2_sampler([&](vec3 u) { return brdf_direction(nm.material, wo, u); },
+                             [&](vec3 wi) { return brdf_pdf(nm.material, wo, wi); }, seed++, label);
             EXPECT_TRUE(r.passed) << label << ": " << r.message;
         }
     }
@@ -271,15 +290,17 @@ TEST(BrdfSampling, PdfIntegratesToTheSampledMass) {
             double mass = integrate([&](vec3 wi) { return double(brdf_pdf(nm.material, wo, wi)); });
             UniformSource source(7);
             int valid = 0, n = 100000;
-            for (int k = 0; k < n; ++k) valid += brdf_sample(nm.material, wo, source.next3()).pdf > 0.0f;
+            for (int k = 0; k < n; ++k)
+                valid += brdf_sample(nm.material, wo, source.next3()).pdf > 0.0f;
             double sampled = double(valid) / n, error = std::sqrt(sampled * (1.0 - sampled) / n);
             EXPECT_LE(mass, 1.0 + 2e-3) << nm.name << " " << cos_o;
             EXPECT_NEAR(mass, sampled, 4.0 * error + 2e-3) << nm.name << " " << cos_o;
         }
     }
     vec3 wo = view_direction(0.15f);
-    EXPECT_NEAR(integrate([&](vec3 wi) { return double(brdf_pdf(test_materials()[0].material, wo, wi)); }), 1.0,
-                1e-4);
+    EXPECT_NEAR(
+        integrate([&](vec3 wi) { return double(brdf_pdf(test_materials()[0].material, wo, wi)); }),
+        1.0, 1e-4);
 }
 
 // Every sample's weight is f cos / pdf with the pdf that brdf_pdf reports for its direction.
@@ -296,7 +317,8 @@ TEST(BrdfSampling, WeightIsEvalTimesCosineOverPdf) {
                 ASSERT_NEAR(s.pdf, pdf, 1e-5f * pdf) << nm.name;
                 ASSERT_FALSE(s.is_delta);
                 ASSERT_NEAR(length(s.wi), 1.0f, 1e-5f);
-                for (int c = 0; c < 3; ++c) ASSERT_NEAR(s.weight[c], expected[c], 1e-5f * expected[c] + 1e-9f);
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(s.weight[c], expected[c], 1e-5f * expected[c] + 1e-9f);
             }
         }
     }
@@ -327,14 +349,16 @@ TEST(BrdfSampling, WhiteFurnace) {
             vec3 wo = view_direction(cos_o);
             // White: the three channels are equal, one quadrature does.
             double quadrature = albedo_quadrature(wm.material, wo, 0);
-            Estimate e = albedo_sampled([&](vec3 u) { return brdf_sample(wm.material, wo, u).weight; }, 100000, seed++);
+            Estimate e = albedo_sampled(
+                [&](vec3 u) { return brdf_sample(wm.material, wo, u).weight; }, 100000, seed++);
             if (wm.conserves_energy_off_normal || cos_o == 1.0f) {
                 EXPECT_LE(quadrature, 1.0 + 1e-3) << wm.name << " " << cos_o;
             }
             EXPECT_NEAR(e.mean.x, quadrature, 5.0 * e.error.x + 2e-3) << wm.name << " " << cos_o;
         }
     }
-    for (float cos_o : kCosines) EXPECT_NEAR(albedo_quadrature(white[0].material, view_direction(cos_o), 0), 1.0, 1e-4);
+    for (float cos_o : kCosines)
+        EXPECT_NEAR(albedo_quadrature(white[0].material, view_direction(cos_o), 0), 1.0, 1e-4);
     // Lambert sampled by the cosine: every weight is the albedo itself.
     BrdfSample s = brdf_sample(white[0].material, view_direction(0.3f), vec3(0.5f, 0.25f, 0.75f));
     EXPECT_NEAR(s.weight.x, 1.0f, 1e-5f);
@@ -377,7 +401,8 @@ TEST(Direction, WithoutGuidanceIsTheBrdf) {
             ASSERT_EQ(b.wi, d.wi);
             ASSERT_EQ(b.weight, d.weight);
             ASSERT_EQ(b.pdf, d.pdf);
-            ASSERT_EQ(direction_pdf(nm.material, wo, b.wi, guide_lobe_none()), brdf_pdf(nm.material, wo, b.wi));
+            ASSERT_EQ(direction_pdf(nm.material, wo, b.wi, guide_lobe_none()),
+                      brdf_pdf(nm.material, wo, b.wi));
         }
     }
 }
@@ -405,8 +430,9 @@ TEST(Direction, MixtureChiSquareAgainstItsPdf) {
             if (d.pdf <= 0.0f) return std::nullopt;
             return d.wi;
         };
-        Chi2Result r =
-            chi2_sampler(sample, [&](vec3 wi) { return direction_pdf(mc.material, wo, wi, mc.lobe); }, seed++, mc.name);
+        Chi2Result r = chi2_sampler(
+            sample, [&](vec3 wi) { return direction_pdf(mc.material, wo, wi, mc.lobe); }, seed++,
+            mc.name);
         EXPECT_TRUE(r.passed) << mc.name << ": " << r.message;
     }
 }
@@ -422,12 +448,15 @@ TEST(Direction, MixtureIsUnbiased) {
             float pdf = direction_pdf(mc.material, wo, d.wi, mc.lobe);
             vec3 expected = brdf_eval(mc.material, wo, d.wi) * std::max(d.wi.z, 0.0f) / pdf;
             ASSERT_NEAR(d.pdf, pdf, 1e-5f * pdf);
-            for (int c = 0; c < 3; ++c) ASSERT_NEAR(d.weight[c], expected[c], 1e-5f * expected[c] + 1e-9f);
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(d.weight[c], expected[c], 1e-5f * expected[c] + 1e-9f);
         }
         dvec3 quadrature = albedo_quadrature(mc.material, wo);
-        Estimate e = albedo_sampled([&](vec3 u) { return sample_direction(mc.material, wo, mc.lobe, u).weight; },
-                                    100000, 12);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.mean[c], quadrature[c], 5.0 * e.error[c] + 2e-3) << mc.name;
+        Estimate e = albedo_sampled(
+            [&](vec3 u) { return sample_direction(mc.material, wo, mc.lobe, u).weight; }, 100000,
+            12);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(e.mean[c], quadrature[c], 5.0 * e.error[c] + 2e-3) << mc.name;
     }
 }
 

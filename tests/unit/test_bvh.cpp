@@ -3,12 +3,14 @@
 // the build's structural invariants; the watertightness of the triangle test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
 
 #include "host/bvh.h"
+#include "host/bvh_sah.h"
 
 namespace vkskel {
 namespace {
@@ -192,7 +194,9 @@ float triangle_t(const Positions& p, size_t t, const Ray& ray) {
     return shared::bvh_triangle_hit(triangle_of(p, t), state, ray.tmax, th, b) ? th : -1.0f;
 }
 
-bool close_t(float a, float b) { return std::abs(a - b) <= 1e-5f * std::max(1.0f, std::abs(b)); }
+bool close_t(float a, float b) {
+    return std::abs(a - b) <= 1e-5f * std::max(1.0f, std::abs(b));
+}
 
 // Closest hits and occlusion of every ray agree with brute force; returns the number of hits.
 int expect_brute_force(const Positions& p, const Bvh& bvh, const std::vector<Ray>& rays) {
@@ -208,7 +212,8 @@ int expect_brute_force(const Positions& p, const Bvh& bvh, const std::vector<Ray
         if (!want || !have) continue;
         ++hits;
         uint32_t input = bvh.triangle_order.at(got.triangle);
-        EXPECT_TRUE(close_t(got.t, expected.t)) << "ray " << i << ": " << got.t << " vs " << expected.t;
+        EXPECT_TRUE(close_t(got.t, expected.t))
+            << "ray " << i << ": " << got.t << " vs " << expected.t;
         // A different triangle is only right when it is hit as close (a tie).
         if (input != expected.triangle)
             EXPECT_TRUE(close_t(triangle_t(p, input, ray), expected.t)) << "ray " << i;
@@ -294,7 +299,8 @@ public:
 
     // Every node reached once, every triangle in exactly one leaf.
     void expect_complete() {
-        for (size_t i = 0; i < m_node_seen.size(); ++i) EXPECT_EQ(m_node_seen[i], 1) << "node " << i;
+        for (size_t i = 0; i < m_node_seen.size(); ++i)
+            EXPECT_EQ(m_node_seen[i], 1) << "node " << i;
         for (size_t t = 0; t < m_triangle_seen.size(); ++t)
             EXPECT_EQ(m_triangle_seen[t], 1) << "triangle " << t;
     }
@@ -317,14 +323,14 @@ TreeStats expect_valid_structure(const Positions& p, const Bvh& bvh) {
     StructureCheck check(bvh, count);
     check.node(0, 0);
     check.expect_complete();
-    // The order is a permutation; the stack holds three entries per level.
+    // The order is a permutation; the stack holds three entries per level, and three more.
     std::vector<int> order_seen(count, 0);
     for (uint32_t input : bvh.triangle_order) {
         EXPECT_LT(input, count);
         if (input < count) ++order_seen[input];
     }
     for (size_t t = 0; t < count; ++t) EXPECT_EQ(order_seen[t], 1) << "input triangle " << t;
-    EXPECT_LE(3 * check.stats.max_depth, shared::BVH_STACK_SIZE);
+    EXPECT_LE(3 * check.stats.max_depth + 3, shared::BVH_STACK_SIZE);
     return check.stats;
 }
 
@@ -495,7 +501,8 @@ TEST(Bvh, FlatSceneInOnePlane) {
     for (vec3& v : p) v.z = 0.0f;
     Bvh bvh = build_bvh(p);
     expect_valid_structure(p, bvh);
-    std::vector<Ray> rays = random_rays(3000, 18, vec3(-0.5f, -0.5f, -1.0f), vec3(1.5f, 1.5f, 1.0f));
+    std::vector<Ray> rays =
+        random_rays(3000, 18, vec3(-0.5f, -0.5f, -1.0f), vec3(1.5f, 1.5f, 1.0f));
     // Some rays lie in the plane itself, where nothing may be hit.
     for (size_t i = 0; i < rays.size(); i += 5) rays[i].origin.z = rays[i].direction.z = 0.0f;
     EXPECT_GT(expect_brute_force(p, bvh, rays), 25);
@@ -509,17 +516,15 @@ TEST(Bvh, ZeroDirectionHitsNothing) {
     EXPECT_FALSE(occluded(bvh, Ray{vec3(0.5f), vec3(0.0f)}));
 }
 
-TEST(Bvh, SkewedSceneStaysWithinTheTraversalStack) {
-    // Triangles at exponentially growing distances (up to 2^59, where the edge functions still
-    // fit a float): SAH alone would peel them off one by one.
+TEST(Bvh, FarAwayTrianglesAtExponentialDistances) {
+    // Up to 2^59, where the edge functions still fit a float.
     Positions p;
     for (int i = 0; i < 60; ++i) {
         float x = std::ldexp(1.0f, i), s = 0.25f * x;
         add_triangle(p, {x, 0, 0}, {x + s, 0, 0}, {x, s, 0});
     }
     Bvh bvh = build_bvh(p);
-    TreeStats stats = expect_valid_structure(p, bvh);
-    EXPECT_GT(stats.max_depth, 10u);
+    expect_valid_structure(p, bvh);
     // Straight down onto each triangle.
     std::vector<Ray> rays;
     for (int i = 0; i < 60; ++i) {
@@ -527,6 +532,41 @@ TEST(Bvh, SkewedSceneStaysWithinTheTraversalStack) {
         rays.push_back(Ray{vec3(x * 1.05f, x * 0.05f, x), vec3(0, 0, -1)});
     }
     EXPECT_EQ(expect_brute_force(p, bvh, rays), 60);
+}
+
+// The depth of the deepest interior node below `node`, which is at `depth` (the root at 0);
+// counts the leaves holding each triangle in `seen`.
+uint32_t deepest_interior(const sah::Tree& tree, uint32_t node, uint32_t depth,
+                          std::vector<int>& seen) {
+    const sah::Node& n = tree.nodes[node];
+    if (n.leaf()) {
+        for (uint32_t t = n.first_or_left; t < n.first_or_left + n.count; ++t) ++seen.at(t);
+        return 0;
+    }
+    return std::max({depth, deepest_interior(tree, n.first_or_left, depth + 1, seen),
+                     deepest_interior(tree, n.right, depth + 1, seen)});
+}
+
+TEST(Bvh, DepthLimitHoldsWhereTheSahWouldGoDeeper) {
+    // Triangles along x whose sizes double every ten: the SAH peels off the big ones first.
+    Positions p;
+    for (int i = 0; i < 500; ++i) {
+        float x = float(i), s = std::exp2(float(i) / 10.0f);
+        add_triangle(p, {x - s, -s, -s}, {x + s, -s, s}, {x, 2 * s, 0});
+    }
+    std::vector<int> seen(500, 0);
+    sah::Tree free_tree = sah::build_tree(p, kBvhMaxLeafSize, 1000);
+    EXPECT_GT(deepest_interior(free_tree, free_tree.root, 0, seen), 12u);
+    // With a limit of 12 (enough for 500 triangles), every triangle still in exactly one leaf.
+    seen.assign(500, 0);
+    sah::Tree tree = sah::build_tree(p, kBvhMaxLeafSize, 12);
+    EXPECT_LE(deepest_interior(tree, tree.root, 0, seen), 12u);
+    for (int t = 0; t < 500; ++t) EXPECT_EQ(seen[t], 1) << t;
+    // The BVH proper keeps within its stack and finds what brute force finds.
+    Bvh bvh = build_bvh(p);
+    expect_valid_structure(p, bvh);
+    EXPECT_GT(expect_brute_force(p, bvh, random_rays(500, 21, vec3(0, -5, -5), vec3(500, 5, 5))),
+              250);
 }
 
 TEST(Bvh, ParallelBuildOfALargeSoup) {

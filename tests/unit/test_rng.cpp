@@ -30,12 +30,14 @@ struct Counters {
     uint dimension = 3u;
 };
 
-float draw(const Counters& c) { return rng_float(c.seed, c.pixel, c.sample_index, c.bounce, c.dimension); }
+float draw(const Counters& c) {
+    return rng_float(c.seed, c.pixel, c.sample_index, c.bounce, c.dimension);
+}
 
 // Sweeps one counter (k -> counters) and feeds the draws to the chi-square test on [0, 1)^2:
 // the pair (draw(k), draw(next(k))) must be uniform, i.e. each uniform and independent.
-Chi2Result chi2_pairs(const std::function<Counters(uint)>& at, const std::function<Counters(uint)>& partner,
-                      int cells) {
+Chi2Result chi2_pairs(const std::function<Counters(uint)>& at,
+                      const std::function<Counters(uint)>& partner, int cells) {
     Grid2D grid;
     grid.nx = grid.ny = cells;
     uint k = 0u;
@@ -48,8 +50,10 @@ Chi2Result chi2_pairs(const std::function<Counters(uint)>& at, const std::functi
     Chi2Options options;
     options.samples = kSamples;
     options.test_count = kChi2Tests;
-    Chi2Result r = vkskel::stats::chi2_test_cells(sampler, [=](int, int) { return cell; }, grid, options);
-    vkskel::stats::print_if_verbose(r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    Chi2Result r = vkskel::stats::chi2_test_cells(
+        sampler, [=](int, int) { return cell; }, grid, options);
+    vkskel::stats::print_if_verbose(
+        r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
     return r;
 }
 
@@ -59,12 +63,16 @@ Chi2Result chi2_uniform(const std::function<Counters(uint)>& at) {
     grid.nx = 1000;
     grid.ny = 1;
     uint k = 0u;
-    auto sampler = [&](UniformSource&) -> std::optional<glm::dvec2> { return glm::dvec2(draw(at(k++)), 0.5); };
+    auto sampler = [&](UniformSource&) -> std::optional<glm::dvec2> {
+        return glm::dvec2(draw(at(k++)), 0.5);
+    };
     Chi2Options options;
     options.samples = kSamples;
     options.test_count = kChi2Tests;
-    Chi2Result r = vkskel::stats::chi2_test_cells(sampler, [](int, int) { return 1e-3; }, grid, options);
-    vkskel::stats::print_if_verbose(r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    Chi2Result r = vkskel::stats::chi2_test_cells(
+        sampler, [](int, int) { return 1e-3; }, grid, options);
+    vkskel::stats::print_if_verbose(
+        r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
     return r;
 }
 
@@ -126,59 +134,137 @@ TEST(Rng, Avalanche) {
 }
 
 TEST(Rng, UniformAlongPixels) {
-    Chi2Result r = chi2_uniform([](uint k) { Counters c; c.pixel = k; return c; });
+    Chi2Result r = chi2_uniform([](uint k) {
+        Counters c;
+        c.pixel = k;
+        return c;
+    });
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 TEST(Rng, UniformAlongDimensions) {
-    Chi2Result r = chi2_uniform([](uint k) { Counters c; c.dimension = k; return c; });
+    Chi2Result r = chi2_uniform([](uint k) {
+        Counters c;
+        c.dimension = k;
+        return c;
+    });
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 TEST(Rng, UniformAlongSeeds) {
-    Chi2Result r = chi2_uniform([](uint k) { Counters c; c.seed = k; return c; });
+    Chi2Result r = chi2_uniform([](uint k) {
+        Counters c;
+        c.seed = k;
+        return c;
+    });
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Consecutive dimensions of one vertex are independent (what a 2D warp consumes).
 TEST(Rng, IndependentAcrossDimensions) {
-    Chi2Result r = chi2_pairs([](uint k) { Counters c; c.pixel = k; return c; },
-                              [](uint k) { Counters c; c.pixel = k; c.dimension = 4u; return c; }, 32);
+    Chi2Result r = chi2_pairs(
+        [](uint k) {
+            Counters c;
+            c.pixel = k;
+            return c;
+        },
+        [](uint k) {
+            Counters c;
+            c.pixel = k;
+            c.dimension = 4u;
+            return c;
+        },
+        32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // The same dimension at consecutive bounces.
 TEST(Rng, IndependentAcrossBounces) {
-    Chi2Result r = chi2_pairs([](uint k) { Counters c; c.pixel = k; return c; },
-                              [](uint k) { Counters c; c.pixel = k; c.bounce = 3u; return c; }, 32);
+    Chi2Result r = chi2_pairs(
+        [](uint k) {
+            Counters c;
+            c.pixel = k;
+            return c;
+        },
+        [](uint k) {
+            Counters c;
+            c.pixel = k;
+            c.bounce = 3u;
+            return c;
+        },
+        32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Neighbouring pixels.
 TEST(Rng, IndependentAcrossPixels) {
-    Chi2Result r = chi2_pairs([](uint k) { Counters c; c.pixel = 2u * k; return c; },
-                              [](uint k) { Counters c; c.pixel = 2u * k + 1u; return c; }, 32);
+    Chi2Result r = chi2_pairs(
+        [](uint k) {
+            Counters c;
+            c.pixel = 2u * k;
+            return c;
+        },
+        [](uint k) {
+            Counters c;
+            c.pixel = 2u * k + 1u;
+            return c;
+        },
+        32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Consecutive samples of one pixel.
 TEST(Rng, IndependentAcrossSamples) {
-    Chi2Result r = chi2_pairs([](uint k) { Counters c; c.pixel = k; return c; },
-                              [](uint k) { Counters c; c.pixel = k; c.sample_index = 6u; return c; }, 32);
+    Chi2Result r = chi2_pairs(
+        [](uint k) {
+            Counters c;
+            c.pixel = k;
+            return c;
+        },
+        [](uint k) {
+            Counters c;
+            c.pixel = k;
+            c.sample_index = 6u;
+            return c;
+        },
+        32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Seeds next to each other give unrelated images.
 TEST(Rng, IndependentAcrossSeeds) {
-    Chi2Result r = chi2_pairs([](uint k) { Counters c; c.dimension = k; return c; },
-                              [](uint k) { Counters c; c.dimension = k; c.seed = 8u; return c; }, 32);
+    Chi2Result r = chi2_pairs(
+        [](uint k) {
+            Counters c;
+            c.dimension = k;
+            return c;
+        },
+        [](uint k) {
+            Counters c;
+            c.dimension = k;
+            c.seed = 8u;
+            return c;
+        },
+        32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Fine 2D structure: a 2D warp's two numbers on a 200 x 200 grid.
 TEST(Rng, Uniform2DFineGrid) {
-    Chi2Result r = chi2_pairs([](uint k) { Counters c; c.sample_index = k; c.dimension = 0u; return c; },
-                              [](uint k) { Counters c; c.sample_index = k; c.dimension = 1u; return c; }, 200);
+    Chi2Result r = chi2_pairs(
+        [](uint k) {
+            Counters c;
+            c.sample_index = k;
+            c.dimension = 0u;
+            return c;
+        },
+        [](uint k) {
+            Counters c;
+            c.sample_index = k;
+            c.dimension = 1u;
+            return c;
+        },
+        200);
     EXPECT_TRUE(r.passed) << r.message;
 }
 

@@ -28,15 +28,21 @@ Chi2Options chi2_options(std::uint64_t seed) {
 
 // 40 cells in cos(theta) put grid lines at every multiple of 0.05 (0 and 0.5 included), where
 // the cone's and the hemispheres' densities jump.
-vkskel::stats::Grid2D sphere_grid() { return vkskel::stats::sphere_grid(40, 80); }
+vkskel::stats::Grid2D sphere_grid() {
+    return vkskel::stats::sphere_grid(40, 80);
+}
 
 // A direction warp and its pdf on the sphere.
-Chi2Result chi2_direction(const std::function<vec3(vec2)>& warp, const std::function<float(vec3)>& pdf,
-                          std::uint64_t seed) {
-    auto sampler = [&](UniformSource& source) -> std::optional<glm::vec3> { return warp(source.next2()); };
+Chi2Result chi2_direction(const std::function<vec3(vec2)>& warp,
+                          const std::function<float(vec3)>& pdf, std::uint64_t seed) {
+    auto sampler = [&](UniformSource& source) -> std::optional<glm::vec3> {
+        return warp(source.next2());
+    };
     auto density = [&](glm::vec3 w) { return double(pdf(w)); };
-    Chi2Result r = vkskel::stats::chi2_test_sphere(sampler, density, sphere_grid(), chi2_options(seed));
-    vkskel::stats::print_if_verbose(r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    Chi2Result r =
+        vkskel::stats::chi2_test_sphere(sampler, density, sphere_grid(), chi2_options(seed));
+    vkskel::stats::print_if_verbose(
+        r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
     return r;
 }
 
@@ -44,11 +50,14 @@ Chi2Result chi2_direction(const std::function<vec3(vec2)>& warp, const std::func
 double sphere_integral(const std::function<float(vec3)>& pdf) {
     Chi2Options options;
     options.quadrature_intervals = 4;
-    return vkskel::stats::integrate_sphere([&](glm::vec3 w) { return double(pdf(w)); }, sphere_grid(), options);
+    return vkskel::stats::integrate_sphere([&](glm::vec3 w) { return double(pdf(w)); },
+                                           sphere_grid(), options);
 }
 
 // Directions of the grazing, oblique and normal kinds, for GGX.
-vec3 direction_at(float cos_theta, float phi) { return spherical_direction(cos_theta, phi); }
+vec3 direction_at(float cos_theta, float phi) {
+    return spherical_direction(cos_theta, phi);
+}
 
 // ---------------------------------------------------------------------------------------------
 // The chi-square helper
@@ -70,7 +79,8 @@ TEST(Chi2Helper, SurvivalMatchesClosedForms) {
     for (int dof : {2, 4, 10, 100, 1000, 3000}) {
         for (double f : {0.5, 0.9, 1.0, 1.1, 1.5}) {
             double x = f * dof;
-            EXPECT_NEAR(vkskel::stats::chi2_survival(x, dof), chi2_survival_even(x, dof), 1e-10) << dof << " " << x;
+            EXPECT_NEAR(vkskel::stats::chi2_survival(x, dof), chi2_survival_even(x, dof), 1e-10)
+                << dof << " " << x;
         }
     }
 }
@@ -106,7 +116,9 @@ TEST(Chi2Helper, CountsRejectedSamples) {
     };
     // The right mass passes, a density claiming no rejection fails.
     auto half = [](glm::dvec2 p) { return p.x + p.y > 1.5 ? 0.0 : 1.0; };
-    auto cells_right = [](int i, int j) { return (i + j + 2 <= 24) ? 1.0 / 256 : (i + j + 1 == 24 ? 0.5 / 256 : 0.0); };
+    auto cells_right = [](int i, int j) {
+        return (i + j + 2 <= 24) ? 1.0 / 256 : (i + j + 1 == 24 ? 0.5 / 256 : 0.0);
+    };
     auto cells_wrong = [](int, int) { return 1.0 / 256; };
     Chi2Result right = vkskel::stats::chi2_test_cells(sampler, cells_right, grid, chi2_options(5));
     Chi2Result wrong = vkskel::stats::chi2_test_cells(sampler, cells_wrong, grid, chi2_options(5));
@@ -119,7 +131,8 @@ TEST(Chi2Helper, CountsRejectedSamples) {
 // Sphere, hemisphere, cone, power cosine
 
 TEST(Warps, UniformSphere) {
-    Chi2Result r = chi2_direction(sample_uniform_sphere, [](vec3) { return uniform_sphere_pdf(); }, 1);
+    Chi2Result r = chi2_direction(
+        sample_uniform_sphere, [](vec3) { return uniform_sphere_pdf(); }, 1);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
@@ -151,8 +164,9 @@ TEST(Warps, PowerCosine) {
 // Around a tilted axis, so the lobe crosses cells in theta and phi and the frame is exercised.
 TEST(Warps, PowerCosineAroundAnAxis) {
     vec3 axis = normalize(vec3(0.6f, -0.3f, -0.5f));
-    Chi2Result r = chi2_direction([&](vec2 u) { return sample_power_cosine_around(axis, 6.0f, u); },
-                                  [&](vec3 w) { return power_cosine_around_pdf(axis, w, 6.0f); }, 13);
+    Chi2Result r =
+        chi2_direction([&](vec2 u) { return sample_power_cosine_around(axis, 6.0f, u); },
+                       [&](vec3 w) { return power_cosine_around_pdf(axis, w, 6.0f); }, 13);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
@@ -162,7 +176,8 @@ TEST(Warps, PdfsIntegrateToOne) {
     EXPECT_NEAR(sphere_integral(cosine_hemisphere_pdf), 1.0, 1e-4);
     EXPECT_NEAR(sphere_integral([](vec3 w) { return uniform_cone_pdf(w, 0.5f); }), 1.0, 1e-4);
     for (float s : {0.5f, 1.0f, 8.0f, 40.0f}) {
-        EXPECT_NEAR(sphere_integral([s](vec3 w) { return power_cosine_pdf(w.z, s); }), 1.0, 1e-3) << s;
+        EXPECT_NEAR(sphere_integral([s](vec3 w) { return power_cosine_pdf(w.z, s); }), 1.0, 1e-3)
+            << s;
     }
 }
 
@@ -234,7 +249,8 @@ const GgxCase kGgxCases[] = {{0.5f, 1.0f}, {0.3f, 0.7f}, {0.8f, 0.1f}, {0.15f, 0
 // The normal distribution is normalized: the integral of D(h) cos(theta_h) is 1.
 TEST(Ggx, ProjectedNormalDistributionIntegratesToOne) {
     for (float alpha : {0.1f, 0.3f, 0.6f, 1.0f}) {
-        EXPECT_NEAR(sphere_integral([=](vec3 h) { return ggx_d(h, alpha) * h.z; }), 1.0, 2e-3) << alpha;
+        EXPECT_NEAR(sphere_integral([=](vec3 h) { return ggx_d(h, alpha) * h.z; }), 1.0, 2e-3)
+            << alpha;
     }
 }
 
@@ -243,8 +259,11 @@ TEST(Ggx, ProjectedNormalDistributionIntegratesToOne) {
 TEST(Ggx, VisibleNormalPdfsIntegrateToOne) {
     for (const GgxCase& c : kGgxCases) {
         vec3 wo = direction_at(c.cos_o, 0.4f);
-        EXPECT_NEAR(sphere_integral([&](vec3 h) { return ggx_vndf_pdf(wo, h, c.alpha); }), 1.0, 2e-3) << c.alpha;
-        EXPECT_NEAR(sphere_integral([&](vec3 wi) { return ggx_reflection_pdf(wo, wi, c.alpha); }), 1.0, 2e-3)
+        EXPECT_NEAR(sphere_integral([&](vec3 h) { return ggx_vndf_pdf(wo, h, c.alpha); }), 1.0,
+                    2e-3)
+            << c.alpha;
+        EXPECT_NEAR(sphere_integral([&](vec3 wi) { return ggx_reflection_pdf(wo, wi, c.alpha); }),
+                    1.0, 2e-3)
             << c.alpha;
     }
 }
@@ -263,9 +282,9 @@ TEST(Ggx, ReflectedVisibleNormalSampling) {
     std::uint64_t seed = 40;
     for (const GgxCase& c : kGgxCases) {
         vec3 wo = direction_at(c.cos_o, 0.4f);
-        Chi2Result r =
-            chi2_direction([&](vec2 u) { return reflect_about(wo, sample_ggx_vndf(wo, c.alpha, u)); },
-                           [&](vec3 wi) { return ggx_reflection_pdf(wo, wi, c.alpha); }, seed++);
+        Chi2Result r = chi2_direction(
+            [&](vec2 u) { return reflect_about(wo, sample_ggx_vndf(wo, c.alpha, u)); },
+            [&](vec3 wi) { return ggx_reflection_pdf(wo, wi, c.alpha); }, seed++);
         EXPECT_TRUE(r.passed) << "alpha " << c.alpha << " cos_o " << c.cos_o << " " << r.message;
     }
 }
@@ -283,7 +302,8 @@ TEST(Ggx, MaskingLimits) {
 
 TEST(Frame, OrthonormalRightHandedAndInvertible) {
     UniformSource source(50);
-    std::vector<vec3> normals = {vec3(0, 0, 1), vec3(0, 0, -1), vec3(1, 0, 0), normalize(vec3(1e-4f, 0, -1))};
+    std::vector<vec3> normals = {vec3(0, 0, 1), vec3(0, 0, -1), vec3(1, 0, 0),
+                                 normalize(vec3(1e-4f, 0, -1))};
     for (int k = 0; k < 1000; ++k) normals.push_back(sample_uniform_sphere(source.next2()));
     for (vec3 n : normals) {
         Frame f = frame_from_normal(n);
@@ -306,7 +326,8 @@ TEST(PowerHeuristic, WeightsSumToOneAndSurviveExtremes) {
     EXPECT_EQ(power_heuristic(1.0f, 0.0f), 1.0f);
     for (float a : {1e-30f, 0.3f, 2.0f, 1e30f}) {
         for (float b : {1e-30f, 0.7f, 5.0f, 1e30f}) {
-            EXPECT_NEAR(power_heuristic(a, b) + power_heuristic(b, a), 1.0f, 1e-6f) << a << " " << b;
+            EXPECT_NEAR(power_heuristic(a, b) + power_heuristic(b, a), 1.0f, 1e-6f)
+                << a << " " << b;
         }
     }
     EXPECT_FLOAT_EQ(power_heuristic(FLOAT_MAX, FLOAT_MAX), 0.5f);

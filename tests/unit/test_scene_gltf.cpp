@@ -10,8 +10,8 @@
 #include <fstream>
 #include <numbers>
 
-#include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include "host/scene_gltf.h"
@@ -61,8 +61,8 @@ std::string base64(const std::string& bytes) {
     std::string out;
     size_t i = 0;
     for (; i + 2 < bytes.size(); i += 3) {
-        const uint32_t v = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8 |
-                           uint8_t(bytes[i + 2]);
+        const uint32_t v = uint32_t(uint8_t(bytes[i])) << 16 |
+                           uint32_t(uint8_t(bytes[i + 1])) << 8 | uint8_t(bytes[i + 2]);
         for (int k = 3; k >= 0; --k) out += table[(v >> (6 * k)) & 63];
     }
     if (i + 1 == bytes.size()) {
@@ -105,10 +105,13 @@ public:
         return push("bufferViews", v);
     }
 
-    int accessor(int view, int component, size_t count, const std::string& type,
-                 size_t offset = 0, bool normalized = false) {
-        json a = {{"bufferView", view}, {"componentType", component}, {"count", count},
-                  {"type", type}, {"byteOffset", offset}};
+    int accessor(int view, int component, size_t count, const std::string& type, size_t offset = 0,
+                 bool normalized = false) {
+        json a = {{"bufferView", view},
+                  {"componentType", component},
+                  {"count", count},
+                  {"type", type},
+                  {"byteOffset", offset}};
         if (normalized) a["normalized"] = true;
         return push("accessors", a);
     }
@@ -206,7 +209,8 @@ std::string expect_error(const std::string& path, const std::string& needle,
         const std::string message = e.what();
         EXPECT_EQ(message.find_first_of("\r\n"), std::string::npos) << message;
         EXPECT_EQ(message.rfind(path, 0), 0u) << message;
-        EXPECT_NE(message.find(needle), std::string::npos) << "'" << needle << "' not in: " << message;
+        EXPECT_NE(message.find(needle), std::string::npos)
+            << "'" << needle << "' not in: " << message;
         return message;
     }
     return {};
@@ -225,7 +229,9 @@ Scene load_text(const std::string& text, Warnings& warnings, const std::string& 
     return load_scene(dir.write(name, text), warnings.options());
 }
 
-Scene load(const Gltf& g, Warnings& warnings) { return load_text(g.text(), warnings); }
+Scene load(const Gltf& g, Warnings& warnings) {
+    return load_text(g.text(), warnings);
+}
 
 void expect_near(glm::vec3 a, glm::vec3 b, float tolerance = 1e-5f) {
     EXPECT_NEAR(a.x, b.x, tolerance) << "x";
@@ -306,16 +312,20 @@ void expect_box(const Scene& s) {
     EXPECT_FLOAT_EQ(s.materials[0].metallic, 1.0f);
     for (size_t t = 0; t < s.triangle_count(); ++t) {
         const glm::vec3 g = winding_normal(s, t);
-        const glm::vec3 centroid = (s.positions[3 * t] + s.positions[3 * t + 1] +
-                                    s.positions[3 * t + 2]) / 3.0f;
+        const glm::vec3 centroid =
+            (s.positions[3 * t] + s.positions[3 * t + 1] + s.positions[3 * t + 2]) / 3.0f;
         EXPECT_GT(glm::dot(g, centroid), 0.0f) << "triangle " << t << " faces inwards";
         for (int v = 0; v < 3; ++v) expect_near(s.normals[3 * t + size_t(v)], g, 1e-4f);
     }
 }
 
-TEST_F(Samples, Box) { expect_box(load_sample("Box.gltf")); }
+TEST_F(Samples, Box) {
+    expect_box(load_sample("Box.gltf"));
+}
 
-TEST_F(Samples, BoxInterleavedGlb) { expect_box(load_sample("BoxInterleaved.glb")); }
+TEST_F(Samples, BoxInterleavedGlb) {
+    expect_box(load_sample("BoxInterleaved.glb"));
+}
 
 TEST_F(Samples, CornellBox) {
     const Scene s = load_sample("CornellBox.glb");
@@ -368,6 +378,21 @@ TEST_F(Samples, Uint8IndicesAndGlbImages) {
     EXPECT_EQ(load_sample("BoxTextured.glb").triangle_count(), 12u);
 }
 
+TEST(ProjectScenes, LoadWithoutWarnings) {
+    if (!fs::is_directory(VKSKEL_SCENES_DIR)) GTEST_SKIP() << "no " << VKSKEL_SCENES_DIR;
+    size_t loaded = 0;
+    for (const auto& entry : fs::directory_iterator(VKSKEL_SCENES_DIR)) {
+        const std::string ext = entry.path().extension().string();
+        if (ext != ".gltf" && ext != ".glb") continue;
+        Warnings w;
+        const Scene s = load_scene(entry.path().string(), w.options());
+        EXPECT_GT(s.triangle_count(), 0u) << entry.path();
+        for (const std::string& line : w.lines) ADD_FAILURE() << line;
+        ++loaded;
+    }
+    if (loaded == 0) GTEST_SKIP() << "no scenes in " << VKSKEL_SCENES_DIR;
+}
+
 // ---- Scenes written by the tests ----------------------------------------------------------------
 
 TEST(SceneGltf, HierarchyComposesTrsAndMatrix) {
@@ -377,8 +402,8 @@ TEST(SceneGltf, HierarchyComposesTrsAndMatrix) {
     // child: rotate +90 degrees about Z; parent: translate (1, 2, 3), scale 2 (column-major).
     const double h = std::sqrt(0.5);
     const int child = g.node({{"mesh", mesh}, {"rotation", {0, 0, h, h}}});
-    const int parent = g.node({{"children", {child}},
-                               {"matrix", {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 1, 2, 3, 1}}});
+    const int parent = g.node(
+        {{"children", {child}}, {"matrix", {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 1, 2, 3, 1}}});
     g.scene({parent});
     Warnings w;
     const Scene s = load(g, w);
@@ -392,8 +417,8 @@ TEST(SceneGltf, HierarchyComposesTrsAndMatrix) {
 
 TEST(SceneGltf, TrsOrderIsTranslateRotateScale) {
     const double h = std::sqrt(0.5);
-    Gltf g = lit_triangle({{"translation", {10, 0, 0}}, {"rotation", {0, 0, h, h}},
-                           {"scale", {3, 1, 1}}});
+    Gltf g = lit_triangle(
+        {{"translation", {10, 0, 0}}, {"rotation", {0, 0, h, h}}, {"scale", {3, 1, 1}}});
     Warnings w;
     const Scene s = load(g, w);
     expect_near(s.positions[1], {10, 3, 0});  // scale x first, then rotate to +Y, then translate
@@ -413,7 +438,7 @@ TEST(SceneGltf, DefaultSceneAndRootNodes) {
     g.doc().erase("scene");
     EXPECT_NEAR(load(g, w).bounds.min.x, 0.0f, 1e-6f);  // scenes[0]
     g.doc().erase("scenes");
-    EXPECT_EQ(load(g, w).triangle_count(), 2u);         // no scenes: every root node
+    EXPECT_EQ(load(g, w).triangle_count(), 2u);  // no scenes: every root node
 }
 
 TEST(SceneGltf, FlatNormalsWhenAbsent) {
@@ -433,7 +458,8 @@ TEST(SceneGltf, NormalsUseTheInverseTranspose) {
     // A triangle in the plane x + y = 1 with its true normal; non-uniform scale (1, 2, 1).
     const std::vector<glm::vec3> p = {{1, 0, 0}, {0, 1, 0}, {1, 0, 1}};
     const glm::vec3 n = glm::normalize(glm::vec3(1, 1, 0));
-    const int mesh = g.mesh({{"POSITION", g.vec3s(p)}, {"NORMAL", g.vec3s({n, n, n})}}, -1, material);
+    const int mesh =
+        g.mesh({{"POSITION", g.vec3s(p)}, {"NORMAL", g.vec3s({n, n, n})}}, -1, material);
     g.scene({g.node({{"mesh", mesh}, {"scale", {1, 2, 1}}})});
     Warnings w;
     const Scene s = load(g, w);
@@ -447,8 +473,8 @@ TEST(SceneGltf, DegenerateNormalsAreReplacedByFlatOnes) {
     const int material = emissive_material(g);
     const float nan = std::nanf("");
     const std::vector<glm::vec3> normals = {{0, 0, 0}, {nan, 0, 0}, {0, 0, 1}};
-    const int mesh = g.mesh({{"POSITION", g.vec3s(kTriangle)}, {"NORMAL", g.vec3s(normals)}}, -1,
-                            material);
+    const int mesh =
+        g.mesh({{"POSITION", g.vec3s(kTriangle)}, {"NORMAL", g.vec3s(normals)}}, -1, material);
     g.scene({g.node({{"mesh", mesh}, {"rotation", {1, 0, 0, 0}}})});  // 180 degrees about X
     Warnings w;
     const Scene s = load(g, w);
@@ -459,8 +485,8 @@ TEST(SceneGltf, MirroringTransformFlipsWinding) {
     Gltf g;
     const int material = emissive_material(g);
     const glm::vec3 n(0, 0, 1);
-    const int mesh = g.mesh({{"POSITION", g.vec3s(kTriangle)}, {"NORMAL", g.vec3s({n, n, n})}}, -1,
-                            material);
+    const int mesh =
+        g.mesh({{"POSITION", g.vec3s(kTriangle)}, {"NORMAL", g.vec3s({n, n, n})}}, -1, material);
     g.scene({g.node({{"mesh", mesh}, {"scale", {-1, 1, 1}}})});
     Warnings w;
     const Scene s = load(g, w);
@@ -532,18 +558,18 @@ TEST(SceneGltf, SparseAccessorSubstitutesValues) {
 
 TEST(SceneGltf, MaterialFactorsAndExtensions) {
     Gltf g;
-    g.push("materials",
-           {{"name", "lamp"},
-            {"doubleSided", true},
-            {"emissiveFactor", {1, 0.5, 0.25}},
-            {"pbrMetallicRoughness",
-             {{"baseColorFactor", {0.1, 0.2, 0.3, 0.4}}, {"metallicFactor", 0.25},
-              {"roughnessFactor", 0.75}}},
-            {"extensions",
-             {{"KHR_materials_emissive_strength", {{"emissiveStrength", 8}}},
-              {"KHR_materials_specular",
-               {{"specularFactor", 0.5}, {"specularColorFactor", {0.9, 0.8, 0.7}}}},
-              {"KHR_materials_ior", {{"ior", 1.33}}}}}});
+    g.push("materials", {{"name", "lamp"},
+                         {"doubleSided", true},
+                         {"emissiveFactor", {1, 0.5, 0.25}},
+                         {"pbrMetallicRoughness",
+                          {{"baseColorFactor", {0.1, 0.2, 0.3, 0.4}},
+                           {"metallicFactor", 0.25},
+                           {"roughnessFactor", 0.75}}},
+                         {"extensions",
+                          {{"KHR_materials_emissive_strength", {{"emissiveStrength", 8}}},
+                           {"KHR_materials_specular",
+                            {{"specularFactor", 0.5}, {"specularColorFactor", {0.9, 0.8, 0.7}}}},
+                           {"KHR_materials_ior", {{"ior", 1.33}}}}}});
     g.doc()["extensionsUsed"] = {"KHR_materials_emissive_strength", "KHR_materials_specular",
                                  "KHR_materials_ior"};
     g.doc()["extensionsRequired"] = {"KHR_materials_specular"};
@@ -596,8 +622,8 @@ Gltf camera_scene() {
                        {"type", "perspective"},
                        {"perspective", {{"yfov", 0.5}, {"aspectRatio", 1.5}, {"znear", 0.01}}}});
     g.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 1.0}, {"znear", 0.1}}}});
-    const int a = g.node({{"name", "Main"}, {"camera", 0}, {"translation", {1, 2, 3}},
-                          {"rotation", {0, h, 0, h}}});
+    const int a = g.node(
+        {{"name", "Main"}, {"camera", 0}, {"translation", {1, 2, 3}}, {"rotation", {0, h, 0, h}}});
     const int b = g.node({{"camera", 1}, {"scale", {2, 2, 2}}});
     g.doc()["scenes"][0]["nodes"].push_back(a);
     g.doc()["scenes"][0]["nodes"].push_back(b);
@@ -666,7 +692,10 @@ TEST(SceneGltf, PunctualLights) {
     g.scene({g.node({{"mesh", g.mesh({{"POSITION", g.vec3s(kTriangle)}})}})});
     g.doc()["extensionsUsed"] = {"KHR_lights_punctual"};
     g.doc()["extensions"]["KHR_lights_punctual"]["lights"] = {
-        {{"type", "point"}, {"name", "bulb"}, {"color", {1, 0.5, 0}}, {"intensity", 20},
+        {{"type", "point"},
+         {"name", "bulb"},
+         {"color", {1, 0.5, 0}},
+         {"intensity", 20},
          {"range", 3}},
         {{"type", "spot"}, {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
         {{"type", "directional"}, {"intensity", 3}}};
@@ -752,8 +781,9 @@ TEST(SceneGltfBadInput, MalformedJson) {
 
 TEST(SceneGltfBadInput, DeeplyNestedJson) {
     TempDir dir;
-    const std::string deep = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " +
-                             std::string(100000, '[') + std::string(100000, ']') + "}";
+    const std::string deep =
+        "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(100000, '[') +
+        std::string(100000, ']') + "}";
     expect_error(dir.write("deep.gltf", deep), "nested deeper");
 }
 
@@ -859,15 +889,16 @@ TEST(SceneGltfBadInput, WrongAccessorTypes) {
     expect_gltf_error(g, "must be VEC3");
     Gltf h = lit_triangle();
     const float floats[3] = {0, 1, 2};
-    h.doc()["meshes"][0]["primitives"][0]["indices"] = h.accessor(h.view(floats, 12), kFloat, 3, "SCALAR");
+    h.doc()["meshes"][0]["primitives"][0]["indices"] =
+        h.accessor(h.view(floats, 12), kFloat, 3, "SCALAR");
     expect_gltf_error(h, "unsigned 8-, 16- or 32-bit");
 }
 
 TEST(SceneGltfBadInput, IndexOutOfRange) {
     Gltf g;
     const int material = emissive_material(g);
-    g.scene({g.node({{"mesh", g.mesh({{"POSITION", g.vec3s(kTriangle)}}, g.indices({0, 1, 3}),
-                                     material)}})});
+    g.scene({g.node(
+        {{"mesh", g.mesh({{"POSITION", g.vec3s(kTriangle)}}, g.indices({0, 1, 3}), material)}})});
     expect_gltf_error(g, "index 3");
 }
 
@@ -1016,7 +1047,8 @@ TEST(SceneGltfBadInput, NoTriangles) {
 TEST(SceneGltfBadInput, InvalidCameras) {
     for (double yfov : {0.0, -0.5, 3.5}) {
         Gltf g = lit_triangle({{"camera", 0}});
-        g.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", yfov}, {"znear", 0.1}}}});
+        g.push("cameras",
+               {{"type", "perspective"}, {"perspective", {{"yfov", yfov}, {"znear", 0.1}}}});
         expect_gltf_error(g, "yfov");
     }
     Gltf g = lit_triangle({{"camera", 0}});
@@ -1024,7 +1056,8 @@ TEST(SceneGltfBadInput, InvalidCameras) {
                        {"perspective", {{"yfov", 0.5}, {"znear", 0.1}, {"aspectRatio", -1}}}});
     expect_gltf_error(g, "aspectRatio");
     Gltf singular = lit_triangle();
-    singular.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}});
+    singular.push("cameras",
+                  {{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}});
     singular.doc()["scenes"][0]["nodes"].push_back(
         singular.node({{"camera", 0}, {"scale", {0, 0, 0}}}));
     expect_gltf_error(singular, "singular");
@@ -1044,8 +1077,9 @@ TEST(SceneGltfBadInput, UnsupportedRequiredExtensions) {
     g.doc()["extensionsUsed"] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
                                  "KHR_materials_specular"};
     g.doc()["extensionsRequired"] = g.doc()["extensionsUsed"];
-    expect_gltf_error(g, "unsupported glTF extensions: KHR_draco_mesh_compression, "
-                         "EXT_meshopt_compression");
+    expect_gltf_error(g,
+                      "unsupported glTF extensions: KHR_draco_mesh_compression, "
+                      "EXT_meshopt_compression");
 }
 
 TEST(SceneGltfBadInput, InvalidPrimitiveMode) {
@@ -1126,7 +1160,8 @@ TEST(SceneGltfWarnings, DefaultWarningGoesToStderr) {
     testing::internal::CaptureStderr();
     load_scene(path);
     const std::string err = testing::internal::GetCapturedStderr();
-    EXPECT_EQ(err, "warning: " + path + ": no emissive material and no light: the image will be black\n");
+    EXPECT_EQ(
+        err, "warning: " + path + ": no emissive material and no light: the image will be black\n");
 }
 
 }  // namespace
