@@ -76,7 +76,7 @@ CellGrid CellGrid::from_void(glm::ivec3 voxel_dims, const std::vector<uint8_t>& 
                 uint8_t* row = grid.m_state.get() + grid.index({0, b, c});
                 for (int a = 0; a < k.x; ++a) {
                     const int lo = (a - 1) >> 1, hi = a >> 1;  // voxels touching x coordinate a
-                    const bool any = (lo >= 0 && row_or[lo]) || (hi < n.x && row_or[hi]);
+                    const bool any = (hi < n.x && row_or[hi]);
                     if (any) row[a] |= cell::present;
                 }
             }
