@@ -2,7 +2,7 @@
 # Sets up, builds and renders the Cornell box to out/cornell-box.exr and .png.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/build.sh"
+VKSKEL_TARGETS=vkskel "$root/scripts/build.sh"
 mkdir -p "$root/out"
 "$root/build/vkskel" --scene "$root/scenes/cornell-box.gltf" --out "$root/out/cornell-box.exr" "$@"
 "$root/build/vkskel" --scene "$root/scenes/cornell-box.gltf" --out "$root/out/cornell-box.png" --quiet "$@"

@@ -50,8 +50,9 @@ Render render(const TempDir& dir, const std::string& scene, const std::string& o
     return read_render(out);
 }
 
-Comparison compare(const Render& test, const Render& ref) {
-    return compare_images(test.image, test.spp, ref.image, ref.spp, BLOCK);
+Comparison compare(const Render& test, const Render& ref,
+                   TestVariance variance = TestVariance::from_reference) {
+    return compare_images(test.image, test.spp, ref.image, ref.spp, BLOCK, variance);
 }
 
 // A copy of the scene whose every emission is scaled by `factor` (through the strength).
@@ -71,9 +72,15 @@ std::string scaled_emission_copy(const TempDir& dir, const std::string& name, do
 
 class SceneImage : public ::testing::TestWithParam<std::string> {};
 
+// The indirectly lit scenes are the noisiest (heavy-tailed): they get more samples.
+std::string test_spp(const std::string& scene) {
+    return scene == "door" || scene == "corridor" ? "256" : "64";
+}
+
 TEST_P(SceneImage, MatchesReference) {
     TempDir dir;
-    Comparison c = compare(render(dir, scene_path(GetParam()), "--seed 7 --spp 64"), reference(GetParam()));
+    std::string options = "--seed 7 --spp " + test_spp(GetParam());
+    Comparison c = compare(render(dir, scene_path(GetParam()), options), reference(GetParam()));
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
@@ -89,7 +96,7 @@ TEST(ImageTest, EmissionScaledBy105Fails) {
 TEST(ImageTest, NeeOffAgreesWithReference) {
     TempDir dir;
     Comparison c = compare(render(dir, scene_path("cornell-box"), "--seed 11 --no-nee --spp 256"),
-                           reference("cornell-box"));
+                           reference("cornell-box"), TestVariance::own);
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 

@@ -27,8 +27,9 @@ Prepared prepare(const Volume& v, WorkerPool& pool) {
 
 TEST(Curvilinear, ShortcutGivesTheRunFromX) {
     WorkerPool pool(2);
-    const std::vector<Volume> volumes = {testing::tube(40, 3.5f), testing::room_with_torus(20), testing::corridor_maze(24),
-                                         testing::four_pillars(20), testing::random_blobs(20, 4, 14)};
+    std::vector<Volume> volumes = {testing::tube(40, 3.5f), testing::room_with_torus(20), testing::corridor_maze(24),
+                                   testing::four_pillars(20), testing::random_blobs(20, 4, 14)};
+    for (unsigned seed = 1; seed <= 16; ++seed) volumes.push_back(testing::random_voxels({10, 9, 10}, seed, 0.7f));
     for (const Volume& v : volumes) {
         for (Loc1Rule rule : {Loc1Rule::birth, Loc1Rule::max_over_squares}) {
             Prepared a = prepare(v, pool);
@@ -53,12 +54,10 @@ TEST(Curvilinear, TheShortcutSkipsIterationsOnATube) {
     EXPECT_EQ(first_w_free_iteration(p.grid, p.dates, {}), k_unbounded_layers);
 }
 
-TEST(Curvilinear, KeptEdgesFollowTheRule) {
+void expect_rule(const Volume& v, size_t& immortal, size_t& on_threshold) {
     WorkerPool pool(2);
-    const Volume v = testing::room_with_torus(20);
     Prepared p = prepare(v, pool);
     const std::vector<uint32_t> edges = loc1_edges(p.grid, p.dates, p.maps, Loc1Rule::birth, pool);
-    size_t immortal = 0;
     for (uint32_t i = 0; i < p.grid.cell_count(); ++i) {
         if (!p.dates.in_x(i) || p.grid.dimension(i) != 1) continue;
         const bool kept = std::binary_search(edges.begin(), edges.end(), i);
@@ -68,12 +67,22 @@ TEST(Curvilinear, KeptEdgesFollowTheRule) {
             ++immortal;
             continue;
         }
-        EXPECT_EQ(kept, death - birth > p.maps.decenter(p.grid.coords(i)) + birth);
+        const int threshold = p.maps.decenter(p.grid.coords(i)) + birth;
+        EXPECT_EQ(kept, death - birth > threshold) << v.name;
+        on_threshold += death - birth == threshold;
         if (death == birth) {
             EXPECT_FALSE(kept);
         }
     }
+}
+
+TEST(Curvilinear, KeptEdgesFollowTheRule) {
+    size_t immortal = 0, on_threshold = 0;
+    expect_rule(testing::room_with_torus(20), immortal, on_threshold);
+    for (unsigned seed = 1; seed <= 6; ++seed) expect_rule(testing::random_blobs(20, seed, 14), immortal, on_threshold);
+    expect_rule(testing::tube(40, 3.5f), immortal, on_threshold);
     EXPECT_GT(immortal, 0u);
+    EXPECT_GT(on_threshold, 0u) << "some edge must sit exactly on the threshold";
 }
 
 TEST(Curvilinear, WStaysWhole) {

@@ -90,6 +90,18 @@ TEST(Shapes, EveryVoidVoxelMapsToANodeAndEveryNodeIsInTheVoid) {
                     }
             EXPECT_TRUE(in_void) << v.name;
             EXPECT_GT(n.distance, 0) << v.name;
+            // A node is a vertex of the thin complex in no square.
+            EXPECT_TRUE(r.complex.present(r.complex.index(n.vertex))) << v.name;
+            for (int a = 0; a < 3; ++a)
+                for (int da : {-1, 1})
+                    for (int db : {-1, 1}) {
+                        glm::ivec3 square = n.vertex;
+                        square[a] += da, square[(a + 1) % 3] += db;
+                        const glm::ivec3 k = r.complex.khalimsky_dims();
+                        if (glm::all(glm::greaterThanEqual(square, glm::ivec3(0))) && glm::all(glm::lessThan(square, k))) {
+                            EXPECT_FALSE(r.complex.present(r.complex.index(square))) << v.name;
+                        }
+                    }
         }
         // The graph's edges join nodes one grid step apart.
         for (const auto& e : r.graph.edges) {

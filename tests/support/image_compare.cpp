@@ -10,6 +10,8 @@
 namespace vkskel::test {
 namespace {
 
+const double MAX_Z = 4.0;
+
 // Block sums of value and variance for one channel.
 struct BlockSum {
     double value = 0, variance = 0;
@@ -26,12 +28,13 @@ BlockSum block_sum(const Image& image, int bx, int by, int block, int channel) {
     return sum;
 }
 
-// The test's variance per pixel: its own, or the reference's scaled to the test's spp.
-Image with_better_variance(const Image& test, uint32_t test_spp, const Image& ref, uint32_t ref_spp) {
+// The test's variance per pixel: the reference's per-sample variance (estimated from many more
+// samples) scaled to the test's spp; the test's own where the reference saw none.
+Image with_reference_variance(const Image& test, uint32_t test_spp, const Image& ref, uint32_t ref_spp) {
     Image v = test;
     double scale = double(ref_spp) / double(std::max(test_spp, 1u));
     for (size_t i = 0; i < v.variance.size(); ++i)
-        v.variance[i] = float(std::max(double(test.variance[i]), scale * ref.variance[i]));
+        v.variance[i] = ref.variance[i] > 0 ? float(scale * ref.variance[i]) : test.variance[i];
     return v;
 }
 
@@ -51,12 +54,14 @@ double image_mean(const Image& image) {
 }
 
 Comparison compare_images(const Image& test_image, uint32_t test_spp, const Image& ref,
-                          uint32_t ref_spp, int block) {
+                          uint32_t ref_spp, int block, TestVariance source) {
     if (test_image.width != ref.width || test_image.height != ref.height)
         throw std::runtime_error("compare_images: sizes differ");
     if (test_image.variance.empty() || ref.variance.empty())
         throw std::runtime_error("compare_images: an image has no variance layer");
-    Image test = with_better_variance(test_image, test_spp, ref, ref_spp);
+    Image test = source == TestVariance::from_reference
+                     ? with_reference_variance(test_image, test_spp, ref, ref_spp)
+                     : test_image;
     Comparison c;
     for (int by = 0; by < int(test.height) / block; ++by)
         for (int bx = 0; bx < int(test.width) / block; ++bx)
@@ -69,7 +74,9 @@ Comparison compare_images(const Image& test_image, uint32_t test_spp, const Imag
                     if (std::abs(t.value - r.value) > 1e-6 * (1 + std::abs(r.value))) c.statistic += 1e6;
                     continue;
                 }
-                c.statistic += (t.value - r.value) * (t.value - r.value) / variance;
+                // Winsorized at |z| = 4: one firefly cannot fail the image, a shift still does.
+                double z = std::clamp((t.value - r.value) / std::sqrt(variance), -MAX_Z, MAX_Z);
+                c.statistic += z * z;
                 ++c.dof;
             }
     c.p_value = c.dof ? stats::chi2_survival(c.statistic, c.dof) : 1.0;

@@ -4,8 +4,10 @@
 // blocks so the central limit theorem holds for each block mean, each block and channel
 // gives z = (test - ref) / sqrt(var_test + var_ref), and the sum of z^2 is tested as
 // chi-square with one degree of freedom per (block, channel). Path-traced samples are heavy
-// tailed, so a low-spp render underestimates its own variance; the reference's per-sample
-// variance, scaled to the test's spp, is the better estimate and is used when larger.
+// tailed: a low-spp render misjudges its own variance, so the reference's per-sample variance
+// (from many more samples), scaled to the test's spp, stands for it when both images come from
+// the same estimator; and each z is clamped to +-4 so that one rare bright sample cannot fail
+// an image while a systematic shift still does.
 #include <string>
 
 #include "host/image.h"
@@ -20,8 +22,13 @@ struct Comparison {
     std::string describe() const;
 };
 
+enum class TestVariance {
+    from_reference,  // the test renders with the reference's estimator
+    own,             // another estimator (NEE off, other sampling): its own variance
+};
+
 Comparison compare_images(const Image& test, uint32_t test_spp, const Image& reference,
-                          uint32_t reference_spp, int block);
+                          uint32_t reference_spp, int block, TestVariance variance);
 
 // The mean of each channel over the image.
 double image_mean(const Image& image);

@@ -482,6 +482,11 @@ TEST(Bvh, DegenerateTrianglesAreKeptAndHarmless) {
     Bvh bvh = build_bvh(p);
     TreeStats stats = expect_valid_structure(p, bvh);
     EXPECT_GT(stats.leaves, 10u);
+    // Non-finite triangles are stored collapsed to the origin; every node stays finite.
+    auto finite = [](vec3 v) { return std::isfinite(v.x + v.y + v.z); };
+    for (const shared::BvhTriangle& tri : bvh.triangles)
+        for (glm::vec4 v : {tri.v0, tri.v1, tri.v2}) EXPECT_TRUE(finite(vec3(v)));
+    for (const BvhNode& node : bvh.nodes) EXPECT_TRUE(finite(node.origin));
     EXPECT_GT(expect_brute_force(p, bvh, random_rays(3000, 16, vec3(-0.5f), vec3(1.5f))), 100);
 }
 
