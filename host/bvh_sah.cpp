@@ -229,7 +229,7 @@ void Builder::build_children(uint32_t node, uint32_t mid, uint32_t end, uint32_t
 uint32_t Builder::append(const std::vector<Node>& nodes, uint32_t root) {
     uint32_t offset = uint32_t(m_nodes.size());
     for (Node node : nodes) {
-
+        if (!node.leaf()) node.first_or_left += offset, node.right += offset;
         m_nodes.push_back(node);
     }
     return root + offset;

@@ -72,9 +72,16 @@ vk::DebugUtilsMessengerCreateInfoEXT messenger_info(std::atomic<uint32_t>* count
     return info;
 }
 
-vk::raii::Instance make_instance(const vk::raii::Context& context, bool validate) {
+std::vector<const char*> c_strings(const std::vector<std::string>& strings) {
+    std::vector<const char*> out;
+    for (const auto& s : strings) out.push_back(s.c_str());
+    return out;
+}
+
+vk::raii::Instance make_instance(const vk::raii::Context& context, bool validate,
+                                 const std::vector<std::string>& wanted = {}) {
     vk::ApplicationInfo app("vkskel", 1, "vkskel", 1, VK_API_VERSION_1_2);
-    std::vector<const char*> layers, extensions;
+    std::vector<const char*> layers, extensions = c_strings(wanted);
     if (validate) {
         if (!has_layer(context, VALIDATION_LAYER))
             throw Error("--validate: the Vulkan validation layer " + std::string(VALIDATION_LAYER) +
@@ -130,7 +137,7 @@ void check_features(const vk::raii::PhysicalDevice& physical, const std::string&
 }  // namespace
 
 Device::Device(const DeviceOptions& options) {
-    m_instance = make_instance(m_context, options.validate);
+    m_instance = make_instance(m_context, options.validate, options.instance_extensions);
     if (options.validate)
         m_messenger = vk::raii::DebugUtilsMessengerEXT(m_instance, messenger_info(m_messages.get()));
     vk::raii::PhysicalDevices devices(m_instance);
@@ -143,7 +150,8 @@ Device::Device(const DeviceOptions& options) {
 
     float priority = 1.0f;
     vk::DeviceQueueCreateInfo queue_info({}, m_queue_family, 1, &priority);
-    vk::DeviceCreateInfo device_info({}, queue_info);
+    std::vector<const char*> extensions = c_strings(options.device_extensions);
+    vk::DeviceCreateInfo device_info({}, queue_info, {}, extensions);
     m_device = vk::raii::Device(m_physical, device_info);
     m_queue = m_device.getQueue(m_queue_family, 0);
     m_pool = vk::raii::CommandPool(

@@ -23,6 +23,8 @@ struct DeviceInfo {
 struct DeviceOptions {
     std::string selector = "auto";  // auto | cpu | gpu | INDEX
     bool validate = false;
+    std::vector<std::string> instance_extensions;  // e.g. what GLFW needs for a surface
+    std::vector<std::string> device_extensions;    // e.g. VK_KHR_swapchain
 };
 
 class Device {

@@ -58,6 +58,7 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
                      const RenderSettings& settings)
     : m_device(device),
       m_settings(settings),
+      m_light_count(light_count),
       m_pool(pool_size(device, settings)),
       m_kernels(device, KERNELS, shared::BINDING_COUNT, sizeof(WavefrontPush)),
       m_params(device, sizeof(shared::RenderParams)),
@@ -90,17 +91,35 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
 
 void Wavefront::render_sample(uint32_t sample_index) {
     uint32_t pixels = m_settings.width * m_settings.height;
+    for (uint32_t start = 0; start < pixels; start += m_pool)
+        render_pixels(sample_index, start, std::min(m_pool, pixels - start));
+}
+
+void Wavefront::render_pixels(uint32_t sample_index, uint32_t first_pixel, uint32_t count) {
+    uint32_t pixels = m_settings.width * m_settings.height;
+    if (first_pixel >= pixels || count == 0) return;
+    count = std::min({count, m_pool, pixels - first_pixel});
     vk::CommandBuffer cmd = *m_commands[0];
-    for (uint32_t start = 0; start < pixels; start += m_pool) {
-        cmd.reset();
-        cmd.begin({vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
-        record_wave(cmd, start, std::min(m_pool, pixels - start), sample_index);
-        cmd.end();
-        m_device.device().resetFences(*m_fence);
-        m_device.queue().submit(vk::SubmitInfo({}, {}, cmd), *m_fence);
-        if (m_device.device().waitForFences(*m_fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
-            throw Error("vkWaitForFences failed");
-    }
+    cmd.reset();
+    cmd.begin({vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    record_wave(cmd, first_pixel, count, sample_index);
+    cmd.end();
+    m_device.device().resetFences(*m_fence);
+    m_device.queue().submit(vk::SubmitInfo({}, {}, cmd), *m_fence);
+    if (m_device.device().waitForFences(*m_fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
+        throw Error("vkWaitForFences failed");
+}
+
+void Wavefront::set_view(const Camera& camera, bool nee) {
+    m_settings.camera = camera;
+    m_settings.nee = nee;
+    shared::RenderParams params = make_render_params(m_settings, m_light_count);
+    m_params.upload(m_device, &params, sizeof params);
+    clear_film();
+}
+
+void Wavefront::clear_film() {
+    m_device.submit_and_wait([&](vk::CommandBuffer cmd) { m_film.record_clear(cmd); });
 }
 
 void Wavefront::record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t wave_size,

@@ -31,6 +31,18 @@ public:
     // Adds sample `sample_index` to every pixel of the film; returns when it is done.
     void render_sample(uint32_t sample_index);
 
+    // Adds sample `sample_index` to the pixels [first_pixel, first_pixel + count) (row-major),
+    // at most pool_paths() of them: a bounded piece of work, for progressive display.
+    void render_pixels(uint32_t sample_index, uint32_t first_pixel, uint32_t count);
+    uint32_t pool_paths() const { return m_pool; }
+
+    // Starts accumulation over (after a camera change, say).
+    void clear_film();
+
+    // A new camera or NEE switch (same resolution); clears the film.
+    void set_view(const Camera& camera, bool nee);
+    const RenderSettings& settings() const { return m_settings; }
+
     const Film& film() const { return m_film; }
     RayCounts ray_counts() const;
 
@@ -46,6 +58,7 @@ private:
 
     const Device& m_device;
     RenderSettings m_settings;
+    uint32_t m_light_count;
     uint32_t m_pool;
     Kernels m_kernels;
     Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_shadow_queue;

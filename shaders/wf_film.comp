@@ -12,7 +12,7 @@ void main() {
     vec3 radiance = state.radiance.rgb;
     // A NaN or infinite sample would poison the pixel for good: drop it (and count nothing).
     if (any(isnan(radiance)) || any(isinf(radiance))) radiance = vec3(0.0f);
-    film[pixel].radiance.rgb += radiance;
+    film[pixel].radiance += vec4(radiance, 1.0f);
     film[pixel].radiance_sq.rgb += radiance * radiance;
     film[pixel].albedo += state.albedo;
     film[pixel].normal.xyz += state.normal.xyz;

@@ -98,7 +98,7 @@ struct Queues {
 
 // Film sums over samples.
 struct FilmPixel {
-    vec4 radiance;          // rgb sum, w unused
+    vec4 radiance;          // rgb sum, w = samples taken
     vec4 radiance_sq;       // rgb sum of squares (for the variance of the mean), w unused
     vec4 albedo;            // rgb sum, w = depth sum
     vec4 normal;            // xyz sum, w unused
