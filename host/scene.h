@@ -63,6 +63,8 @@ struct Scene {
     std::vector<glm::vec3> normals;    // per vertex, world space, unit (flat when absent)
     std::vector<glm::vec2> uvs;        // per vertex (0 when absent)
     std::vector<uint32_t> material_ids;  // per triangle
+    std::vector<uint32_t> primitive_ids; // per triangle: the glTF primitive instance it came from
+    uint32_t primitive_count = 0;
     std::vector<Material> materials;     // never empty after loading (a default is added)
     std::vector<Camera> cameras;         // world space, in glTF node order
     std::vector<PunctualLight> lights;

@@ -713,7 +713,9 @@ void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene
             scene.bounds.extend(positions[k]);
         }
         scene.material_ids.push_back(p.material);
+        scene.primitive_ids.push_back(scene.primitive_count);
     }
+    ++scene.primitive_count;
 }
 
 // ---- Cameras and lights -------------------------------------------------------------------------
@@ -879,6 +881,7 @@ Scene assemble(const tinygltf::Model& model, const std::string& path, const Warn
     scene.normals.reserve(3 * triangles);
     scene.uvs.reserve(3 * triangles);
     scene.material_ids.reserve(triangles);
+    scene.primitive_ids.reserve(triangles);
     size_t orthographic = 0;
     for (const Instance& instance : all) {
         const tinygltf::Node& node = model.nodes[instance.node];
