@@ -14,11 +14,17 @@
 
 SHARED_BEGIN
 
-// The second strategy: a power-cosine lobe around `axis`, chosen with `probability` (c).
-// The caller sets c = 0 where it does not apply and keeps c < 1, so that the BRDF covers
-// every direction where f > 0.
+// The second strategy: a mixture of power-cosine lobes (one per guiding light, weighted by
+// the light's choice probability), chosen as a whole with `probability` (c). The caller sets
+// c = 0 where it does not apply and keeps c < 1, so that the BRDF covers every direction where
+// f > 0.
+const uint GUIDE_MAX_LOBES = 4u;
+
 struct GuideLobe {
-    vec3 axis;
+    vec3 axis[GUIDE_MAX_LOBES];    // unit, local frame
+    float weight[GUIDE_MAX_LOBES]; // relative; the lobes' mixture weights are weight / total
+    uint count;
+    float total;
     float exponent;
     float probability;
 };
@@ -26,16 +32,30 @@ struct GuideLobe {
 // No guidance: the BRDF alone.
 SHARED_INLINE GuideLobe guide_lobe_none() {
     GuideLobe g;
-    g.axis = vec3(0.0f, 0.0f, 1.0f);
+    for (uint i = 0u; i < GUIDE_MAX_LOBES; ++i) {
+        g.axis[i] = vec3(0.0f, 0.0f, 1.0f);
+        g.weight[i] = 0.0f;
+    }
+    g.count = 0u;
+    g.total = 0.0f;
     g.exponent = 1.0f;
     g.probability = 0.0f;
     return g;
 }
 
-// A lobe of the given exponent around a unit axis, chosen with probability c.
+// Adds a lobe around a unit axis with a relative weight (ignored once the mixture is full).
+SHARED_INLINE void guide_add_lobe(INOUT(GuideLobe) g, vec3 axis, float weight) {
+    if (g.count >= GUIDE_MAX_LOBES || weight <= 0.0f) return;
+    g.axis[g.count] = axis;
+    g.weight[g.count] = weight;
+    g.total += weight;
+    g.count += 1u;
+}
+
+// One lobe of the given exponent around a unit axis, chosen with probability c.
 SHARED_INLINE GuideLobe guide_lobe(vec3 axis, float exponent, float c) {
-    GuideLobe g;
-    g.axis = axis;
+    GuideLobe g = guide_lobe_none();
+    guide_add_lobe(g, axis, 1.0f);
     g.exponent = exponent;
     g.probability = c;
     return g;
@@ -49,22 +69,41 @@ struct DirectionSample {
     bool is_delta;
 };
 
-// The guide lobe's own density at wi (0 when unused).
+// The probability of sampling the guide: c, or 0 when it has no lobe.
+SHARED_INLINE float guide_probability(GuideLobe g) { return g.count > 0u ? g.probability : 0.0f; }
+
+// The guide mixture's own density at wi (0 when unused).
 SHARED_INLINE float guide_pdf(GuideLobe g, vec3 wi) {
-    return g.probability > 0.0f ? power_cosine_around_pdf(g.axis, wi, g.exponent) : 0.0f;
+    if (guide_probability(g) <= 0.0f) return 0.0f;
+    float pdf = 0.0f;
+    for (uint i = 0u; i < g.count; ++i)
+        pdf += g.weight[i] * power_cosine_around_pdf(g.axis[i], wi, g.exponent);
+    return pdf / g.total;
+}
+
+// The lobe that u in [0, 1) picks in proportion to the weights.
+SHARED_INLINE uint guide_choose_lobe(GuideLobe g, float u) {
+    float target = u * g.total;
+    float running = 0.0f;
+    for (uint i = 0u; i + 1u < g.count; ++i) {
+        running += g.weight[i];
+        if (target < running) return i;
+    }
+    return g.count - 1u;
 }
 
 // The mixture pdf c p_guide(wi) + (1 - c) p_brdf(wo, wi), solid angle, for any wi.
 SHARED_INLINE float direction_pdf(Material m, vec3 wo, vec3 wi, GuideLobe g) {
-    float c = g.probability;
+    float c = guide_probability(g);
     return c * guide_pdf(g, wi) + (1.0f - c) * brdf_pdf(m, wo, wi);
 }
 
-// A direction from the guide lobe (u.y, u.z), weighted by the mixture pdf; below the surface
-// it keeps its pdf (the mixture did produce it) and gets weight 0.
-SHARED_INLINE DirectionSample sample_guide_direction(Material m, vec3 wo, GuideLobe g, vec2 v) {
+// A direction from the guide lobe that `lobe_u` picks, (v.x, v.y) on it, weighted by the
+// mixture pdf; below the surface it keeps its pdf (the mixture did produce it) and gets weight 0.
+SHARED_INLINE DirectionSample sample_guide_direction(Material m, vec3 wo, GuideLobe g, float lobe_u,
+                                                     vec2 v) {
     DirectionSample s;
-    s.wi = sample_power_cosine_around(g.axis, g.exponent, v);
+    s.wi = sample_power_cosine_around(g.axis[guide_choose_lobe(g, lobe_u)], g.exponent, v);
     s.pdf = direction_pdf(m, wo, s.wi, g);
     s.weight = s.pdf > 0.0f ? brdf_eval(m, wo, s.wi) * (max(s.wi.z, 0.0f) / s.pdf) : vec3(0.0f);
     s.is_delta = false;
@@ -80,7 +119,7 @@ SHARED_INLINE DirectionSample sample_brdf_direction(Material m, vec3 wo, GuideLo
     s.weight = b.weight;
     s.pdf = b.pdf;
     s.is_delta = b.is_delta;
-    float c = g.probability;
+    float c = guide_probability(g);
     if (c > 0.0f && b.pdf > 0.0f && !b.is_delta) {
         s.pdf = c * guide_pdf(g, b.wi) + (1.0f - c) * b.pdf;
         s.weight = b.weight * (b.pdf / s.pdf);
@@ -88,11 +127,11 @@ SHARED_INLINE DirectionSample sample_brdf_direction(Material m, vec3 wo, GuideLo
     return s;
 }
 
-// Sample the mixture: u.x < c picks the guide lobe, else u.x is rescaled to [0, 1) and
-// reused by the BRDF for its lobe choice; (u.y, u.z) give the direction.
+// Sample the mixture: u.x < c picks the guide, u.x / c then picks its lobe; else u.x is
+// rescaled to [0, 1) and reused by the BRDF for its lobe choice; (u.y, u.z) give the direction.
 SHARED_INLINE DirectionSample sample_direction(Material m, vec3 wo, GuideLobe g, vec3 u) {
-    float c = g.probability;
-    if (u.x < c) return sample_guide_direction(m, wo, g, vec2(u.y, u.z));
+    float c = guide_probability(g);
+    if (u.x < c) return sample_guide_direction(m, wo, g, u.x / c, vec2(u.y, u.z));
     float ux = c > 0.0f ? min((u.x - c) / (1.0f - c), 0.99999994f) : u.x;
     return sample_brdf_direction(m, wo, g, vec3(ux, u.y, u.z));
 }

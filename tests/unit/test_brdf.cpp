@@ -413,11 +413,23 @@ struct MixtureCase {
     GuideLobe lobe;
 };
 
+// Three lights' lobes (the skeleton's mixture over lights), weighted 0.5, 0.3 and 0.2; one
+// axis lies below the surface, as an importance point may for a light behind a corner.
+GuideLobe three_light_lobes(float exponent, float c) {
+    GuideLobe g = guide_lobe(normalize(vec3(-0.5f, 0.4f, 0.3f)), exponent, c);
+    g.weight[0] = 0.5f, g.total = 0.5f;
+    guide_add_lobe(g, normalize(vec3(0.7f, 0.1f, 0.6f)), 0.3f);
+    guide_add_lobe(g, normalize(vec3(0.1f, -0.8f, -0.2f)), 0.2f);
+    return g;
+}
+
 std::vector<MixtureCase> mixture_cases() {
     vec3 axis = normalize(vec3(-0.5f, 0.4f, 0.3f));
     return {
         {"glossy dielectric, c 0.5", test_materials()[2].material, guide_lobe(axis, 10.0f, 0.5f)},
         {"rough metal, c 0.3", test_materials()[4].material, guide_lobe(axis, 4.0f, 0.3f)},
+        {"Lambert, three lights, c 0.5", test_materials()[0].material, three_light_lobes(2.0f, 0.5f)},
+        {"rough metal, three lights, c 0.75", test_materials()[4].material, three_light_lobes(5.0f, 0.75f)},
     };
 }
 
