@@ -38,9 +38,9 @@ target_compile_definitions(vkskel_cli PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}
 
 # Vulkan: device, memory, pipelines, the wavefront renderer.
 vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp film.cpp
-              bvh_trace.cpp)
+              bvh_trace.cpp guide.cpp)
 target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh
-                                           vkskel_gpu_scene)
+                                           vkskel_gpu_scene vkskel_skeleton)
 
 # A whole headless render: scene -> BVH -> device -> wavefront -> image and stats.
 vkskel_module(vkskel_render render.cpp)

@@ -121,6 +121,7 @@ bool is_index(const std::string& text) {
 struct RenderText {
     std::string spp = "64", time, width = "512", height, seed = "0", max_depth = "64";
     std::string c_skel = "0.5", strength = "2", voxels = "128", exposure = "0";
+    std::string preview_frames;
     bool no_nee = false;
 };
 
@@ -134,6 +135,7 @@ private:
     void add_render_options();
     void add_skeleton_command();
     Options finish_render() const;
+    void finish_preview(Options& o) const;
     SkeletonCommandOptions finish_skeleton() const;
     void refuse_render_options_with_subcommand() const;
 
@@ -187,6 +189,12 @@ void CommandLine::add_render_options() {
     a.add_flag("--validate", m_render.validate, "enable the Vulkan validation layers");
     a.add_option("--stats", m_render.stats, "write run statistics as JSON")->type_name("FILE.json");
     a.add_flag("--preview", m_render.preview, "show the image in a window while rendering");
+    a.add_option("--preview-frames", m_text.preview_frames, "--preview: close after N frames")
+        ->type_name("N");
+    a.add_option("--screenshot", m_render.screenshot, "--preview: save the last frame shown")
+        ->type_name("FILE.png|FILE.exr");
+    // Scripted input for tests: "FRAME:KEY,..." (KEY a key name, or size=WxH); not in --help.
+    a.add_option("--preview-keys", m_render.preview_keys)->group("");
     a.add_option("--exposure", m_text.exposure, "PNG exposure in EV (default 0)")->type_name("EV");
     a.add_flag("--quiet", m_render.quiet, "no progress output");
 }
@@ -245,7 +253,19 @@ Options CommandLine::finish_render() const {
         throw Error("--device must be auto, cpu, gpu or a device index (got '" + o.device + "')");
     if (m_app.count("--camera") && o.camera.empty()) throw Error("--camera: empty name");
     o.exposure = float(parse_real_in("--exposure", t.exposure, -64.0, 64.0));
+    o.out_given = m_app.count("--out") > 0;
+    finish_preview(o);
     return o;
+}
+
+void CommandLine::finish_preview(Options& o) const {
+    const char* needs_preview[] = {"--preview-frames", "--screenshot", "--preview-keys"};
+    for (const char* option : needs_preview)
+        if (m_app.count(option) && !o.preview) throw Error(std::string(option) + " needs --preview");
+    if (!m_text.preview_frames.empty())
+        o.preview_frames = parse_integer<uint32_t>("--preview-frames", m_text.preview_frames, 1,
+                                                   uint32_t(1) << 30);
+    if (m_app.count("--screenshot")) check_output("--screenshot", o.screenshot, {".exr", ".png"});
 }
 
 SkeletonCommandOptions CommandLine::finish_skeleton() const {

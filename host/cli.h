@@ -19,6 +19,7 @@ inline constexpr uint32_t kMaxVoxels = 1024;
 struct Options {
     std::string scene;               // --scene (required unless --list-devices)
     std::string out;                 // --out; default <scene stem>.exr in the current directory
+    bool out_given = false;          // --out was on the command line
     uint32_t spp = 64;               // --spp; kMaxSpp when only --time is given
     bool spp_given = false;          // --spp was on the command line
     std::optional<double> time;      // --time SECONDS: stop at whichever of spp/time comes first
@@ -37,6 +38,9 @@ struct Options {
     bool validate = false;           // --validate: Vulkan validation layers
     std::string stats;               // --stats FILE.json; empty = none
     bool preview = false;            // --preview
+    uint32_t preview_frames = 0;     // --preview-frames N: close after N frames; 0 = never
+    std::string screenshot;          // --screenshot FILE.png|.exr: the last frame shown, at close
+    std::string preview_keys;        // --preview-keys (hidden): scripted input, "FRAME:KEY,..."
     float exposure = 0.0f;           // --exposure EV (PNG only)
     bool quiet = false;              // --quiet
 };

@@ -5,10 +5,12 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "host/bvh.h"
 #include "host/device.h"
 #include "host/error.h"
+#include "host/guide.h"
 #include "host/output_png.h"
 #include "host/progress.h"
 #include "host/scene_gltf.h"
@@ -75,6 +77,19 @@ uint32_t render_samples(Wavefront& wavefront, const Options& options, const Rend
     return spp;
 }
 
+// The probability of the skeleton lobe that --sampling skeleton uses: nearly all, but the BRDF
+// keeps covering the directions the lobe cannot reach, so the estimate stays unbiased.
+const float SKELETON_ONLY_C = 0.95f;
+
+GuideOptions guide_options(const Options& options, const Camera& camera) {
+    GuideOptions g;
+    g.voxels = int(options.voxels);
+    g.c = options.sampling == "skeleton" ? SKELETON_ONLY_C : options.c_skel;
+    g.exponent = options.skeleton_strength;
+    g.camera = camera;
+    return g;
+}
+
 RunStats base_stats(const Options& options, const Device& device, const RenderSettings& settings) {
     RunStats stats;
     stats.version = version_string();
@@ -96,30 +111,46 @@ void print_devices() {
         std::cout << d.index << ": " << d.name << " (" << d.type << ", " << d.driver << ")\n";
 }
 
+RenderState open_render(const Options& options, const std::vector<std::string>& instance_extensions,
+                        const std::vector<std::string>& device_extensions) {
+    RenderState state;
+    double t = monotonic_seconds();
+    state.scene = load_scene(options.scene);
+    state.settings = make_settings(options, state.scene);
+    state.seconds_load = since(t);
+
+    t = monotonic_seconds();
+    Bvh bvh = build_bvh(state.scene.positions);
+    GpuScene gpu = build_gpu_scene(state.scene, bvh);
+    state.light_count = uint32_t(gpu.lights.size());
+    state.seconds_bvh = since(t);
+
+    if (options.sampling != "brdf") {
+        state.settings.guide_options = guide_options(options, state.settings.camera);
+        state.guide = std::make_unique<Guide>(build_guide(state.scene, bvh, state.settings.guide_options));
+        state.settings.guide = state.guide.get();
+    }
+
+    t = monotonic_seconds();
+    state.device = std::make_unique<Device>(
+        DeviceOptions{options.device, options.validate, instance_extensions, device_extensions});
+    state.buffers = upload_scene(*state.device, gpu, bvh, state.guide.get());
+    state.wavefront = std::make_unique<Wavefront>(*state.device, state.buffers, state.light_count,
+                                                  state.settings);
+    state.seconds_pipelines = since(t);
+    return state;
+}
+
 int run_render(const Options& options) {
     double start = monotonic_seconds();
     std::string out = output_path(options);
-    if (options.sampling == "skeleton")
-        throw Error("--sampling skeleton: skeleton guidance is not available yet; use brdf");
-    if (options.sampling == "mis" && !options.quiet)
-        std::cerr << "vkskel: note: skeleton guidance is not available yet; mis samples the BRDF alone\n";
 
-    Scene scene = load_scene(options.scene);
-    RenderSettings settings = make_settings(options, scene);
-    double seconds_load = since(start);
+    RenderState state = open_render(options);
+    const Device& device = *state.device;
+    const RenderSettings& settings = state.settings;
+    Wavefront& wavefront = *state.wavefront;
 
     double t = monotonic_seconds();
-    Bvh bvh = build_bvh(scene.positions);
-    GpuScene gpu = build_gpu_scene(scene, bvh);
-    double seconds_bvh = since(t);
-
-    t = monotonic_seconds();
-    Device device({options.device, options.validate});
-    SceneBuffers buffers = upload_scene(device, gpu, bvh);
-    Wavefront wavefront(device, buffers, uint32_t(gpu.lights.size()), settings);
-    double seconds_pipelines = since(t);
-
-    t = monotonic_seconds();
     double first_sample_done = t;
     uint32_t spp = render_samples(wavefront, options, settings, t, first_sample_done);
     double seconds_render = since(t);
@@ -135,8 +166,15 @@ int run_render(const Options& options) {
         stats.spp = spp;
         RayCounts rays = wavefront.ray_counts();
         stats.rays = rays;
-        stats.seconds = {seconds_load, seconds_bvh, {}, {}, {}, seconds_pipelines, seconds_render, since(start)};
+        stats.seconds = {state.seconds_load, state.seconds_bvh, {}, {}, {}, state.seconds_pipelines,
+                         seconds_render, since(start)};
         stats.seconds.first_sample = first_sample_done - start;
+        if (const Guide* guide = state.guide.get()) {
+            stats.seconds.voxelize = guide->seconds_voxelize;
+            stats.seconds.skeleton = guide->seconds_skeleton;
+            stats.seconds.importance = guide->seconds_importance;
+            stats.skeleton = guide->stats;
+        }
         stats.mrays_per_second = double(rays.extension + rays.shadow) / std::max(seconds_render, 1e-9) * 1e-6;
         write_stats(options.stats, stats);
     }

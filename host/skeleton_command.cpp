@@ -32,14 +32,16 @@ std::string position_text(glm::vec3 p) {
 void write_bytes(const std::string& path, const std::vector<uint8_t>& bytes) {
     write_file_atomically(path, [&](const std::string& temp) {
         std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  static_cast<std::streamsize>(bytes.size()));
         out.flush();
         if (!out) throw Error("cannot write " + path);
     });
 }
 
 // The stats file: scene, stage seconds and the skeleton object of DESIGN.md §3.
-RunStats run_stats(const std::string& scene_path, const skeleton::Result& r, double load, double total) {
+RunStats run_stats(const std::string& scene_path, const skeleton::Result& r, double load,
+                   double total) {
     RunStats stats;
     stats.scene = scene_path;
     stats.seconds.load = load;
@@ -63,10 +65,13 @@ RunStats run_stats(const std::string& scene_path, const skeleton::Result& r, dou
 
 // Turns the library's errors into vkskel::Error, naming the camera when it is the culprit.
 [[noreturn]] void rethrow(const skeleton::SkeletonError& e, const Scene& scene) {
-    if (e.kind() == skeleton::SkeletonError::Kind::seed_outside && e.seed() == 0 && !scene.cameras.empty()) {
+    if (e.kind() == skeleton::SkeletonError::Kind::seed_outside && e.seed() == 0 &&
+        !scene.cameras.empty()) {
         const Camera& camera = scene.cameras[0];
-        throw Error(scene.path + ": the camera" + (camera.name.empty() ? "" : " '" + camera.name + "'") + " at " +
-                    position_text(camera.position) + " lies in no empty component of the voxelized scene");
+        throw Error(scene.path + ": the camera" +
+                    (camera.name.empty() ? "" : " '" + camera.name + "'") + " at " +
+                    position_text(camera.position) +
+                    " lies in no empty component of the voxelized scene");
     }
     throw Error(scene.path + ": " + e.what());
 }
@@ -80,8 +85,10 @@ std::vector<glm::vec3> skeleton_seeds(const Scene& scene, float voxel_size) {
     // Emissive triangles: centroid, half a voxel off the front side.
     for (size_t t = 0; t < scene.triangle_count(); ++t) {
         const uint32_t material = scene.material_ids[t];
-        if (material >= scene.materials.size() || !scene.materials[material].is_emissive()) continue;
-        const glm::vec3 a = scene.positions[3 * t], b = scene.positions[3 * t + 1], c = scene.positions[3 * t + 2];
+        if (material >= scene.materials.size() || !scene.materials[material].is_emissive())
+            continue;
+        const glm::vec3 a = scene.positions[3 * t], b = scene.positions[3 * t + 1],
+                        c = scene.positions[3 * t + 2];
         const glm::vec3 n = glm::cross(b - a, c - a);
         const float length = glm::length(n);
         if (!(length > 0.0f)) continue;
@@ -106,26 +113,37 @@ int run_skeleton_command(const SkeletonCommandOptions& options) {
     skeleton_options.required_seeds = scene.cameras.empty() ? 0 : 1;
     skeleton::Result result;
     try {
-        const float voxel_size = skeleton::make_grid(scene.positions, skeleton_options.voxels).voxel_size;
-        result = skeleton::build_skeleton(scene.positions, skeleton_seeds(scene, voxel_size), skeleton_options);
+        const float voxel_size =
+            skeleton::make_grid(scene.positions, skeleton_options.voxels).voxel_size;
+        result = skeleton::build_skeleton(scene.positions, skeleton_seeds(scene, voxel_size),
+                                          skeleton_options);
     } catch (const skeleton::SkeletonError& e) {
         rethrow(e, scene);
     }
     // The exports asked for.
-    if (!options.out_ply.empty()) write_text_atomically(options.out_ply, skeleton::ply_text(result.graph));
+    if (!options.out_ply.empty())
+        write_text_atomically(options.out_ply, skeleton::ply_text(result.graph));
     if (!options.void_raw.empty()) write_bytes(options.void_raw, result.void_mask);
-    if (!options.complex_raw.empty()) write_bytes(options.complex_raw, result.complex.presence_raw());
-    if (!options.stats_json.empty()) write_stats(options.stats_json, run_stats(options.scene, result, load, seconds_since(start)));
+    if (!options.complex_raw.empty())
+        write_bytes(options.complex_raw, result.complex.presence_raw());
+    if (!options.stats_json.empty())
+        write_stats(options.stats_json,
+                    run_stats(options.scene, result, load, seconds_since(start)));
     // One line of summary.
     const skeleton::Stats& s = result.stats;
-    std::printf("skeleton: grid %dx%dx%d, %llu void voxels (%llu dropped in %llu components), %zu nodes, %zu edges, "
-                "betti void (%lld,%lld,%lld) skeleton (%lld,%lld,%lld), %.2f s\n",
-                result.grid.dims.x, result.grid.dims.y, result.grid.dims.z, static_cast<unsigned long long>(s.void_voxels),
-                static_cast<unsigned long long>(s.dropped_voxels), static_cast<unsigned long long>(s.dropped_components),
-                result.graph.nodes.size(), result.graph.edges.size(), static_cast<long long>(s.betti_void.b[0]),
-                static_cast<long long>(s.betti_void.b[1]), static_cast<long long>(s.betti_void.b[2]),
-                static_cast<long long>(s.betti_skeleton.b[0]), static_cast<long long>(s.betti_skeleton.b[1]),
-                static_cast<long long>(s.betti_skeleton.b[2]), s.seconds.voxelize + s.seconds.skeleton);
+    std::printf(
+        "skeleton: grid %dx%dx%d, %llu void voxels (%llu dropped in %llu components), %zu nodes, "
+        "%zu edges, "
+        "betti void (%lld,%lld,%lld) skeleton (%lld,%lld,%lld), %.2f s\n",
+        result.grid.dims.x, result.grid.dims.y, result.grid.dims.z,
+        static_cast<unsigned long long>(s.void_voxels),
+        static_cast<unsigned long long>(s.dropped_voxels),
+        static_cast<unsigned long long>(s.dropped_components), result.graph.nodes.size(),
+        result.graph.edges.size(), static_cast<long long>(s.betti_void.b[0]),
+        static_cast<long long>(s.betti_void.b[1]), static_cast<long long>(s.betti_void.b[2]),
+        static_cast<long long>(s.betti_skeleton.b[0]),
+        static_cast<long long>(s.betti_skeleton.b[1]),
+        static_cast<long long>(s.betti_skeleton.b[2]), s.seconds.voxelize + s.seconds.skeleton);
     return 0;
 }
 

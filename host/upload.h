@@ -2,13 +2,17 @@
 // The upload of the GPU scene and the BVH into device buffers.
 #include "host/buffer.h"
 #include "host/gpu_scene.h"
+#include "host/guide.h"
 
 namespace vkskel {
 
 struct SceneBuffers {
     Buffer bvh_nodes, bvh_triangles, shading, materials, lights;
+    Buffer node_grid, importance;  // skeleton guidance (placeholders without it)
 };
 
-SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& bvh);
+// `guide` may be null (no skeleton guidance).
+SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& bvh,
+                          const Guide* guide);
 
 }  // namespace vkskel

@@ -51,6 +51,7 @@ shared::RenderParams make_render_params(const RenderSettings& s, uint32_t light_
     p.camera_up = glm::vec4(up, 0.0f);
     p.image = glm::uvec4(s.width, s.height, s.seed, s.nee ? shared::RENDER_NEE : 0u);
     p.limits = glm::uvec4(s.max_depth, light_count, 3u, 0u);
+    if (s.guide) set_guide_params(p, *s.guide, s.guide_options);
     return p;
 }
 
@@ -76,7 +77,8 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
                             scene.shading.handle(), scene.materials.handle(), scene.lights.handle(),
                             m_paths.handle(), m_queues.handle(), m_ray_queue.handle(),
                             m_material_queue.handle(), m_shadow_queue.handle(),
-                            m_film.buffer().handle()});
+                            m_film.buffer().handle(), scene.node_grid.handle(),
+                            scene.importance.handle()});
     m_command_pool = vk::raii::CommandPool(
         device.device(), {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
     m_commands = vk::raii::CommandBuffers(device.device(),

@@ -7,6 +7,7 @@
 
 #include "host/buffer.h"
 #include "host/film.h"
+#include "host/guide.h"
 #include "host/pipeline.h"
 #include "host/stats.h"
 #include "host/upload.h"
@@ -21,6 +22,8 @@ struct RenderSettings {
     bool nee = true;
     Camera camera;
     uint32_t pool_paths = 0;  // 0: as many as the device's storage-buffer range allows
+    const Guide* guide = nullptr;  // skeleton guidance, or none (BRDF sampling)
+    GuideOptions guide_options;
 };
 
 class Wavefront {

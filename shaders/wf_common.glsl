@@ -22,6 +22,8 @@ layout(std430, binding = BINDING_RAY_QUEUE) buffer RayQueue { uint ray_queue[]; 
 layout(std430, binding = BINDING_MATERIAL_QUEUE) buffer MaterialQueue { uint material_queue[]; };
 layout(std430, binding = BINDING_SHADOW_QUEUE) buffer ShadowQueue { ShadowRay shadow_queue[]; };
 layout(std430, binding = BINDING_FILM) buffer FilmBuffer { FilmPixel film[]; };
+layout(std430, binding = BINDING_NODE_GRID) readonly buffer NodeGrid { int node_grid[]; };
+layout(std430, binding = BINDING_IMPORTANCE) readonly buffer Importance { vec4 importance[]; };
 
 // The path's pixel, and its random numbers for this bounce.
 uint path_pixel(uint path) { return pc.wave_start + path; }

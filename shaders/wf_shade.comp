@@ -5,6 +5,39 @@
 // Russian roulette, and the continuing path back into the ray queue.
 #include "wf_common.glsl"
 
+// The skeleton node of the void voxel just off the surface, on the side the ray came from;
+// -1 when there is none.
+int guide_node(vec3 position, vec3 side_normal) {
+    float voxel = params.guide_origin.w;
+    vec3 p = position + 0.5f * voxel * side_normal;
+    ivec3 v = ivec3(floor((p - params.guide_origin.xyz) / voxel));
+    if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(params.guide_dims.xyz)))) return -1;
+    return node_grid[uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z))];
+}
+
+// The skeleton lobes at a vertex: toward each guided light's importance point of the node,
+// weighted by the light's choice probability; a light is left out where its point lies below
+// the surface or (optionally) is not visible. No lobe at all: the BRDF alone (c = 0).
+GuideLobe guide_at(SurfaceHit hit, vec3 side_normal, Frame frame) {
+    GuideLobe g = guide_lobe_none();
+    if ((params.image.w & RENDER_GUIDE) == 0u) return g;
+    int node = guide_node(hit.position, side_normal);
+    if (node < 0) return g;
+    uint lights = params.guide_dims.w;
+    for (uint l = 0u; l < lights; ++l) {
+        vec4 point = importance[uint(node) * lights + l];
+        vec3 to = point.xyz - hit.position;
+        if (point.w == 0.0f || dot(to, side_normal) <= 0.0f) continue;
+        vec3 origin = offset_origin(hit.position, hit.geometric_normal, to);
+        bool test = (params.image.w & RENDER_GUIDE_VISIBILITY) != 0u;
+        if (test && trace_occluded(origin, point.xyz - origin, 0.999f)) continue;
+        guide_add_lobe(g, frame_to_local(frame, normalize(to)), params.guide_weights[l]);
+    }
+    g.exponent = params.guide_settings.y;
+    g.probability = params.guide_settings.x;
+    return g;
+}
+
 // Chooses an emissive triangle with probability proportional to its power (binary search of
 // the CDF held in radiance.w).
 uint choose_light(float u) {
@@ -18,7 +51,7 @@ uint choose_light(float u) {
 
 // One light sample: a shadow ray toward a point on a power-chosen emissive triangle.
 void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Material m,
-                  vec3 side_normal, vec3 throughput) {
+                  GuideLobe guide, vec3 side_normal, vec3 throughput) {
     EmissiveTriangle light = lights[choose_light(path_random(path, DIM_LIGHT_CHOICE))];
     vec3 point = sample_triangle_point(light.p0.xyz, light.p1.xyz, light.p2.xyz,
                                        path_random2(path, DIM_LIGHT_POINT));
@@ -34,7 +67,7 @@ void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Materia
     vec3 f = brdf_eval(m, wo_local, wi_local) * max(wi_local.z, 0.0f);
     if (max3(f) <= 0.0f) return;
     float pdf_light = pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance_sq, abs(cos_light));
-    float weight = power_heuristic(pdf_light, direction_pdf(m, wo_local, wi_local, guide_lobe_none()));
+    float weight = power_heuristic(pdf_light, direction_pdf(m, wo_local, wi_local, guide));
     ShadowRay ray;
     ray.origin = vec4(offset_origin(hit.position, hit.geometric_normal, wi), 0.0f);
     ray.origin.w = length(point - ray.origin.xyz) * (1.0f - 1e-4f);
@@ -66,12 +99,13 @@ void main() {
     Frame frame = frame_from_normal(shading_normal);
     vec3 wo_local = frame_to_local(frame, wo);
     vec3 throughput = state.throughput.rgb;
+    GuideLobe guide = guide_at(hit, side_normal, frame);
 
     if ((params.image.w & RENDER_NEE) != 0u && params.limits.y > 0u)
-        sample_light(path, hit, frame, wo_local, m, side_normal, throughput);
+        sample_light(path, hit, frame, wo_local, m, guide, side_normal, throughput);
 
     vec3 u = vec3(path_random(path, DIM_DIRECTION), path_random2(path, DIM_DIRECTION + 1u));
-    DirectionSample s = sample_direction(m, wo_local, guide_lobe_none(), u);
+    DirectionSample s = sample_direction(m, wo_local, guide, u);
     vec3 wi = frame_to_world(frame, s.wi);
     if (s.pdf <= 0.0f || max3(s.weight) <= 0.0f || dot(wi, side_normal) <= 0.0f) return;
     throughput *= s.weight;

@@ -47,9 +47,14 @@ int64_t complement_components(const CellGrid& grid) {
     // through absent squares; an absent edge or vertex always has absent squares around it.
     const glm::ivec3 n = grid.voxel_dims() + 2;  // cubes per axis, padding included
     auto cube_cell = [&](glm::ivec3 c) {
-        return static_cast<uint32_t>((2 * c.x) + grid.stride(1) * (2 * c.y) + grid.stride(2) * (2 * c.z));
+        return static_cast<uint32_t>((2 * c.x) + grid.stride(1) * (2 * c.y) +
+                                     grid.stride(2) * (2 * c.z));
     };
-    auto cube_id = [&](glm::ivec3 c) { return static_cast<size_t>(c.x) + static_cast<size_t>(n.x) * (static_cast<size_t>(c.y) + static_cast<size_t>(n.y) * static_cast<size_t>(c.z)); };
+    auto cube_id = [&](glm::ivec3 c) {
+        return static_cast<size_t>(c.x) +
+               static_cast<size_t>(n.x) *
+                   (static_cast<size_t>(c.y) + static_cast<size_t>(n.y) * static_cast<size_t>(c.z));
+    };
     std::vector<uint8_t> seen(static_cast<size_t>(n.x) * n.y * n.z, 0);
     std::vector<glm::ivec3> stack;
     int64_t components = 0;
@@ -69,7 +74,8 @@ int64_t complement_components(const CellGrid& grid) {
                             glm::ivec3 d = c;
                             d[axis] += sign;
                             if (d[axis] < 0 || d[axis] >= n[axis] || seen[cube_id(d)]) continue;
-                            const uint32_t square = static_cast<uint32_t>(cube_cell(c) + sign * grid.stride(axis));
+                            const uint32_t square =
+                                static_cast<uint32_t>(cube_cell(c) + sign * grid.stride(axis));
                             if (grid.present(square) || grid.present(cube_cell(d))) continue;
                             seen[cube_id(d)] = 1;
                             stack.push_back(d);

@@ -58,7 +58,10 @@ class DirCollapse {
 public:
     // Steps with at least parallel_min pairs are split among the pool's threads.
     DirCollapse(CellGrid& grid, Policy& policy, WorkerPool& pool, size_t parallel_min = 4096)
-        : m_grid(grid), m_policy(policy), m_pool(pool), m_parallel_min(std::max<size_t>(parallel_min, 2)) {
+        : m_grid(grid),
+          m_policy(policy),
+          m_pool(pool),
+          m_parallel_min(std::max<size_t>(parallel_min, 2)) {
         const size_t threads = static_cast<size_t>(pool.size());
         m_next.resize(threads), m_border.resize(threads);
         for (auto& bucket : m_buckets) bucket.resize(threads);
@@ -102,7 +105,8 @@ private:
             m_grid.for_each_cell(m_pool, [&](int thread, uint32_t i, glm::ivec3) {
                 const uint8_t s = m_grid.state(i);
                 int slot;
-                if (removable(i, s) && m_grid.present_cofaces(i, &slot) == 1) push_next(thread, i, slot);
+                if (removable(i, s) && m_grid.present_cofaces(i, &slot) == 1)
+                    push_next(thread, i, slot);
             });
             return;
         }
@@ -114,12 +118,16 @@ private:
                     // when both are even); their cofaces lie along the one even axis.
                     if (!(b & 1) && !(c & 1)) continue;
                     const int first = (b & 1) && (c & 1) ? 0 : 1;
-                    const int64_t o = first == 0 ? m_grid.stride(0) : (b & 1 ? m_grid.stride(2) : m_grid.stride(1));
+                    const int64_t o = first == 0 ? m_grid.stride(0)
+                                                 : (b & 1 ? m_grid.stride(2) : m_grid.stride(1));
                     const uint8_t* state = m_grid.data();
-                    for (uint32_t i = m_grid.index({first, b, c}), last = m_grid.index({k.x - 1, b, c}); i <= last; i += 2) {
+                    for (uint32_t i = m_grid.index({first, b, c}),
+                                  last = m_grid.index({k.x - 1, b, c});
+                         i <= last; i += 2) {
                         const uint8_t s = state[i];
                         if (!(s & cell::present)) continue;
-                        const bool lo = state[i - o] & cell::present, hi = state[i + o] & cell::present;
+                        const bool lo = state[i - o] & cell::present,
+                                   hi = state[i + o] & cell::present;
                         if (lo == hi || !removable(i, s)) continue;
                         m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
                     }
@@ -145,16 +153,17 @@ private:
     // only ever go); into the buckets of their steps, their f into Border.
     size_t scan_candidates() {
         flatten(m_next, m_work_pairs);
-        m_pool.for_chunks(m_work_pairs.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
-            for (size_t n = begin; n < end; ++n) {
-                const FreePair p = m_work_pairs[n];
-                const uint8_t s = m_grid.load(p.g);
-                m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
-                if (!removable(p.g, s) || !(m_grid.load(p.f) & cell::present)) continue;
-                m_buckets[step_of_pair(p)][thread].push_back(p);
-                m_border[thread].push_back(p.f);
-            }
-        });
+        m_pool.for_chunks(
+            m_work_pairs.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
+                for (size_t n = begin; n < end; ++n) {
+                    const FreePair p = m_work_pairs[n];
+                    const uint8_t s = m_grid.load(p.g);
+                    m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
+                    if (!removable(p.g, s) || !(m_grid.load(p.f) & cell::present)) continue;
+                    m_buckets[step_of_pair(p)][thread].push_back(p);
+                    m_border[thread].push_back(p.f);
+                }
+            });
         size_t pairs = 0;
         for (const auto& list : m_border) pairs += list.size();
         return pairs;
@@ -172,8 +181,10 @@ private:
             }
             if (!on) m_border[thread].clear();
         };
-        if (total >= m_parallel_min) m_pool.run_all(mark);
-        else for (int t = 0; t < m_pool.size(); ++t) mark(t);
+        if (total >= m_parallel_min)
+            m_pool.run_all(mark);
+        else
+            for (int t = 0; t < m_pool.size(); ++t) mark(t);
     }
 
     // f in L = closure of Border: f or a cell containing f is a border cell.
@@ -189,7 +200,9 @@ private:
 
     // Marks h as queued; true when this call set the mark (the one that pushes h).
     bool try_queue(uint32_t h, bool concurrent) {
-        if (concurrent) return !(m_grid.atomic(h).fetch_or(cell::queued, std::memory_order_relaxed) & cell::queued);
+        if (concurrent)
+            return !(m_grid.atomic(h).fetch_or(cell::queued, std::memory_order_relaxed) &
+                     cell::queued);
         uint8_t& s = m_grid.data()[h];
         if (s & cell::queued) return false;
         s |= cell::queued;
@@ -206,31 +219,41 @@ private:
         const size_t min_parallel = concurrent ? 0 : m_work_pairs.size() + 1;
         // Phase 1: a pair whose f is still present is still free (cofaces only go away).
         std::array<uint64_t, 64> removed{};
-        m_pool.for_chunks(m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
-            for (size_t n = begin; n < end; ++n) {
-                FreePair& p = m_work_pairs[n];
-                if (!(m_grid.load(p.f) & cell::present)) {
-                    p.f = k_invalid;
-                    continue;
-                }
-                m_policy.removed(p.f, p.g, k);
-                m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present, std::memory_order_relaxed);
-                m_grid.atomic(p.g).store(m_grid.load(p.g) & ~cell::present, std::memory_order_relaxed);
-                ++removed[thread];
-            }
-        });
+        m_pool.for_chunks(m_work_pairs.size(), min_parallel,
+                          [&](int thread, size_t begin, size_t end) {
+                              for (size_t n = begin; n < end; ++n) {
+                                  FreePair& p = m_work_pairs[n];
+                                  if (!(m_grid.load(p.f) & cell::present)) {
+                                      p.f = k_invalid;
+                                      continue;
+                                  }
+                                  m_policy.removed(p.f, p.g, k);
+                                  m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present,
+                                                           std::memory_order_relaxed);
+                                  m_grid.atomic(p.g).store(m_grid.load(p.g) & ~cell::present,
+                                                           std::memory_order_relaxed);
+                                  ++removed[thread];
+                              }
+                          });
         // Phase 2: faces of removed cells whose coface count dropped to one are new candidates.
-        m_pool.for_chunks(m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
-            for (size_t n = begin; n < end; ++n) {
-                const FreePair& p = m_work_pairs[n];
-                if (p.f == k_invalid) continue;
-                switch (f_dimension) {
-                    case 3: visit_pair<3>(p, step, k, thread, concurrent); break;
-                    case 2: visit_pair<2>(p, step, k, thread, concurrent); break;
-                    default: visit_pair<1>(p, step, k, thread, concurrent); break;
-                }
-            }
-        });
+        m_pool.for_chunks(m_work_pairs.size(), min_parallel,
+                          [&](int thread, size_t begin, size_t end) {
+                              for (size_t n = begin; n < end; ++n) {
+                                  const FreePair& p = m_work_pairs[n];
+                                  if (p.f == k_invalid) continue;
+                                  switch (f_dimension) {
+                                      case 3:
+                                          visit_pair<3>(p, step, k, thread, concurrent);
+                                          break;
+                                      case 2:
+                                          visit_pair<2>(p, step, k, thread, concurrent);
+                                          break;
+                                      default:
+                                          visit_pair<1>(p, step, k, thread, concurrent);
+                                          break;
+                                  }
+                              }
+                          });
         uint64_t total = 0;
         for (uint64_t r : removed) total += r;
         return total;
@@ -257,7 +280,8 @@ private:
             // Count the present cofaces, stopping at two (then h is neither free nor a facet).
             int count = 0, slot = 0;
             for (int c = 0; c < cofaces && count < 2; ++c) {
-                if (m_grid.load(static_cast<uint32_t>(h + h_table.cofaces[c])) & cell::present) ++count, slot = c;
+                if (m_grid.load(static_cast<uint32_t>(h + h_table.cofaces[c])) & cell::present)
+                    ++count, slot = c;
             }
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || m_policy.may_not_remove(h) || !try_queue(h, concurrent)) continue;
@@ -272,7 +296,8 @@ private:
     // Clears the queued marks left on the candidate list when the run stops early.
     void clear_queue() {
         for (auto& list : m_next) {
-            for (const FreePair& p : list) m_grid.data()[p.g] &= static_cast<uint8_t>(~cell::queued);
+            for (const FreePair& p : list)
+                m_grid.data()[p.g] &= static_cast<uint8_t>(~cell::queued);
             list.clear();
         }
     }

@@ -16,8 +16,10 @@ CellGrid::CellGrid(glm::ivec3 voxel_dims) : m_voxel_dims(voxel_dims) {
     for (int c = 0; c < k.z; ++c) {
         for (int b = 0; b < k.y; ++b) {
             uint8_t* row = m_state.get() + index({0, b, c});
-            const uint8_t yz = static_cast<uint8_t>(((b & 1) << 1 | (c & 1) << 2) << cell::type_shift);
-            for (int a = 0; a < k.x; ++a) row[a] = yz | static_cast<uint8_t>((a & 1) << cell::type_shift);
+            const uint8_t yz =
+                static_cast<uint8_t>(((b & 1) << 1 | (c & 1) << 2) << cell::type_shift);
+            for (int a = 0; a < k.x; ++a)
+                row[a] = yz | static_cast<uint8_t>((a & 1) << cell::type_shift);
         }
     }
     build_tables();
@@ -46,8 +48,11 @@ void CellGrid::build_tables() {
                 for (int dx = -1; dx <= 1; ++dx) {
                     const int d[3] = {dx, dy, dz};
                     bool ok = dx || dy || dz;
-                    for (int axis = 0; axis < 3; ++axis) ok = ok && (d[axis] == 0 || !((type >> axis) & 1));
-                    if (ok) n.star[n.star_count++] = dx * m_stride[0] + dy * m_stride[1] + dz * m_stride[2];
+                    for (int axis = 0; axis < 3; ++axis)
+                        ok = ok && (d[axis] == 0 || !((type >> axis) & 1));
+                    if (ok)
+                        n.star[n.star_count++] =
+                            dx * m_stride[0] + dy * m_stride[1] + dz * m_stride[2];
                 }
             }
         }
@@ -69,14 +74,17 @@ CellGrid CellGrid::from_void(glm::ivec3 voxel_dims, const std::vector<uint8_t>& 
                     if (z < 0 || z >= n.z) continue;
                     for (int y = (b - 1) >> 1; y <= b >> 1; ++y) {
                         if (y < 0 || y >= n.y) continue;
-                        const uint8_t* voxels = void_mask.data() + (static_cast<size_t>(y) + static_cast<size_t>(n.y) * static_cast<size_t>(z)) * static_cast<size_t>(n.x);
+                        const uint8_t* voxels =
+                            void_mask.data() + (static_cast<size_t>(y) +
+                                                static_cast<size_t>(n.y) * static_cast<size_t>(z)) *
+                                                   static_cast<size_t>(n.x);
                         for (int x = 0; x < n.x; ++x) row_or[x] |= voxels[x];
                     }
                 }
                 uint8_t* row = grid.m_state.get() + grid.index({0, b, c});
                 for (int a = 0; a < k.x; ++a) {
                     const int lo = (a - 1) >> 1, hi = a >> 1;  // voxels touching x coordinate a
-                    const bool any = (hi < n.x && row_or[hi]);
+                    const bool any = (lo >= 0 && row_or[lo]) || (hi < n.x && row_or[hi]);
                     if (any) row[a] |= cell::present;
                 }
             }
@@ -110,7 +118,8 @@ std::array<uint64_t, 4> CellGrid::count_by_dimension(WorkerPool& pool) const {
         if (s & cell::present) ++partial[thread][cell::dimension_of_type(cell::type(s))];
     });
     std::array<uint64_t, 4> total{0, 0, 0, 0};
-    for (const auto& p : partial) for (int d = 0; d < 4; ++d) total[d] += p[d];
+    for (const auto& p : partial)
+        for (int d = 0; d < 4; ++d) total[d] += p[d];
     return total;
 }
 

@@ -19,26 +19,30 @@ namespace vkskel::skeleton {
 
 // Bits of a cell's state byte.
 namespace cell {
-inline constexpr uint8_t present = 1;     // the face is in X
-inline constexpr uint8_t protect = 2;     // the face is in W: never removed
-inline constexpr uint8_t border = 4;      // the face is in Border(X) of the current iteration
-inline constexpr uint8_t queued = 8;      // the face is on the collapse's candidate list
-inline constexpr int type_shift = 4;      // bits 4..6: x, y, z coordinate odd
+inline constexpr uint8_t present = 1;  // the face is in X
+inline constexpr uint8_t protect = 2;  // the face is in W: never removed
+inline constexpr uint8_t border = 4;   // the face is in Border(X) of the current iteration
+inline constexpr uint8_t queued = 8;   // the face is on the collapse's candidate list
+inline constexpr int type_shift = 4;   // bits 4..6: x, y, z coordinate odd
 inline constexpr uint8_t type_mask = 7 << type_shift;
-inline int type(uint8_t state) { return (state >> type_shift) & 7; }
-inline int dimension_of_type(int type) { return (type & 1) + ((type >> 1) & 1) + ((type >> 2) & 1); }
+inline int type(uint8_t state) {
+    return (state >> type_shift) & 7;
+}
+inline int dimension_of_type(int type) {
+    return (type & 1) + ((type >> 1) & 1) + ((type >> 2) & 1);
+}
 }  // namespace cell
 
 // Neighbour offsets of one cell type (index deltas in the padded grid).
 struct CellNeighbours {
     int dimension = 0;
-    int face_count = 0;                   // proper faces one dimension down
+    int face_count = 0;  // proper faces one dimension down
     std::array<int64_t, 6> faces{};
-    int coface_count = 0;                 // proper cofaces one dimension up
+    int coface_count = 0;  // proper cofaces one dimension up
     std::array<int64_t, 6> cofaces{};
     std::array<uint8_t, 6> coface_axis{};  // axis along which the coface lies
     std::array<int8_t, 6> coface_sign{};   // +1 when the coface lies at +axis
-    int star_count = 0;                   // every cell strictly containing this one
+    int star_count = 0;                    // every cell strictly containing this one
     std::array<int64_t, 26> star{};
 };
 
@@ -72,7 +76,9 @@ public:
     const uint8_t* data() const { return m_state.get(); }
     uint8_t state(uint32_t i) const { return m_state[i]; }
     // A relaxed atomic view of one state byte, for the parallel phases.
-    std::atomic_ref<uint8_t> atomic(uint32_t i) const { return std::atomic_ref<uint8_t>(m_state[i]); }
+    std::atomic_ref<uint8_t> atomic(uint32_t i) const {
+        return std::atomic_ref<uint8_t>(m_state[i]);
+    }
     bool present(uint32_t i) const { return load(i) & cell::present; }
     uint8_t load(uint32_t i) const { return atomic(i).load(std::memory_order_relaxed); }
     int dimension(uint32_t i) const { return cell::dimension_of_type(cell::type(m_state[i])); }

@@ -68,7 +68,9 @@ private:
 
     void init_dates() {
         for (size_t i = 0; i < m_grid.cell_count(); ++i) {
-            m_dates.set(static_cast<uint32_t>(i), (m_grid.state(static_cast<uint32_t>(i)) & cell::present) ? k_never : k_not_in_x);
+            m_dates.set(
+                static_cast<uint32_t>(i),
+                (m_grid.state(static_cast<uint32_t>(i)) & cell::present) ? k_never : k_not_in_x);
         }
     }
 
@@ -77,10 +79,12 @@ private:
         for (auto& list : m_pending) {
             for (const Pending& p : list) {
                 const glm::ivec3 k = m_grid.coords(p.edge);
-                const uint32_t threshold = m_rule == Loc1Rule::birth
-                                               ? p.birth
-                                               : static_cast<uint32_t>(max_square_lifespan(m_grid, m_dates, p.edge));
-                const size_t when = p.birth + static_cast<uint32_t>(m_maps.decenter(k)) + threshold + 1;
+                const uint32_t threshold =
+                    m_rule == Loc1Rule::birth
+                        ? p.birth
+                        : static_cast<uint32_t>(max_square_lifespan(m_grid, m_dates, p.edge));
+                const size_t when =
+                    p.birth + static_cast<uint32_t>(m_maps.decenter(k)) + threshold + 1;
                 if (when >= m_schedule.size()) m_schedule.resize(when + 1);
                 m_schedule[when].push_back(p.edge);
             }
@@ -136,8 +140,10 @@ uint32_t first_w_free_iteration(const CellGrid& grid, const DeathMap& dates,
             if (!dates.in_x(c)) continue;
             ++in_x;
             const uint32_t d = dates.death(c) == k_never ? k_unbounded_layers : dates.death(c);
-            if (d > latest) second = latest, latest = d;
-            else if (d > second) second = d;
+            if (d > latest)
+                second = latest, latest = d;
+            else if (d > second)
+                second = d;
         }
         return in_x < 2 ? 0 : second;
     };
@@ -145,15 +151,15 @@ uint32_t first_w_free_iteration(const CellGrid& grid, const DeathMap& dates,
     for (uint32_t edge : edges) {
         first = std::min(first, freed_at(edge));
         const CellNeighbours& table = grid.neighbours(grid.state(edge));
-        for (int n = 0; n < table.face_count; ++n) first = std::min(first, freed_at(static_cast<uint32_t>(edge + table.faces[n])));
+        for (int n = 0; n < table.face_count; ++n)
+            first = std::min(first, freed_at(static_cast<uint32_t>(edge + table.faces[n])));
     }
     // Freed during iteration t: the runs agree through iteration t - 1; t = 0 means iteration 1.
     return std::max<uint32_t>(first, 1);
 }
 
 CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
-                              const std::vector<uint32_t>& edges, WorkerPool& pool,
-                              bool shortcut) {
+                              const std::vector<uint32_t>& edges, WorkerPool& pool, bool shortcut) {
     // X as the unconstrained run left it after `skip` iterations (skip = ∞: as it ended, and
     // there is nothing left to do but to protect W).
     const uint32_t first = shortcut ? first_w_free_iteration(grid, dates, edges) : 1;
@@ -164,7 +170,8 @@ CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
             for (size_t i = begin; i < end; ++i) {
                 const uint16_t d = dates.death(static_cast<uint32_t>(i));
                 const bool alive = d != k_not_in_x && (d == k_never || d > skip);
-                state[i] = static_cast<uint8_t>((state[i] & cell::type_mask) | (alive ? cell::present : 0));
+                state[i] = static_cast<uint8_t>((state[i] & cell::type_mask) |
+                                                (alive ? cell::present : 0));
             }
         });
     }

@@ -21,10 +21,12 @@ DeathMap compute_dates(CellGrid& grid, WorkerPool& pool) {
     const uint8_t* state = grid.data();
     uint16_t* death = map.data();
     pool.for_chunks(grid.cell_count(), 1 << 20, [&](int, size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) death[i] = (state[i] & cell::present) ? k_never : k_not_in_x;
+        for (size_t i = begin; i < end; ++i)
+            death[i] = (state[i] & cell::present) ? k_never : k_not_in_x;
     });
     DatesPolicy policy(map);
-    map.iterations = DirCollapse<DatesPolicy>(grid, policy, pool).run(k_unbounded_layers).iterations;
+    map.iterations =
+        DirCollapse<DatesPolicy>(grid, policy, pool).run(k_unbounded_layers).iterations;
     return map;
 }
 

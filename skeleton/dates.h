@@ -11,8 +11,8 @@
 
 namespace vkskel::skeleton {
 
-inline constexpr uint16_t k_never = 0xFFFF;   // a date of ∞ (never removed)
-inline constexpr uint16_t k_not_in_x = 0;     // the death "date" of a cell not in X
+inline constexpr uint16_t k_never = 0xFFFF;  // a date of ∞ (never removed)
+inline constexpr uint16_t k_not_in_x = 0;    // the death "date" of a cell not in X
 
 class DeathMap {
 public:

@@ -38,7 +38,8 @@ std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& 
             for (size_t y = 0; y < ny; ++y) {
                 const size_t row = (y + ny * z) * nx;
                 for (size_t x = 0; x < nx; ++x) d[row + x] = void_mask[row + x] ? k_far : 0;
-                relax_line(dims.x, [&](int x) -> uint16_t& { return d[row + static_cast<size_t>(x)]; });
+                relax_line(dims.x,
+                           [&](int x) -> uint16_t& { return d[row + static_cast<size_t>(x)]; });
             }
         }
     });
@@ -46,7 +47,9 @@ std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& 
     pool.for_chunks(static_cast<size_t>(dims.z), 2, [&](int, size_t begin, size_t end) {
         for (size_t z = begin; z < end; ++z) {
             for (size_t x = 0; x < nx; ++x) {
-                relax_line(dims.y, [&](int y) -> uint16_t& { return d[x + nx * static_cast<size_t>(y) + plane * z]; });
+                relax_line(dims.y, [&](int y) -> uint16_t& {
+                    return d[x + nx * static_cast<size_t>(y) + plane * z];
+                });
             }
         }
     });
@@ -54,7 +57,9 @@ std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& 
     pool.for_chunks(ny, 2, [&](int, size_t begin, size_t end) {
         for (size_t y = begin; y < end; ++y) {
             for (size_t x = 0; x < nx; ++x) {
-                relax_line(dims.z, [&](int z) -> uint16_t& { return d[x + nx * y + plane * static_cast<size_t>(z)]; });
+                relax_line(dims.z, [&](int z) -> uint16_t& {
+                    return d[x + nx * y + plane * static_cast<size_t>(z)];
+                });
             }
         }
     });
@@ -83,7 +88,8 @@ std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& 
                     const int c[3] = {x, y, z};
                     for (int a = 0; a < 6; ++a) {
                         const int axis = a / 2, v = c[axis] + (a & 1 ? 1 : -1);
-                        if (v >= 0 && v < dims[axis]) inside_other = inside_other || distance[i + steps[a]] == r + 1;
+                        if (v >= 0 && v < dims[axis])
+                            inside_other = inside_other || distance[i + steps[a]] == r + 1;
                     }
                 }
                 if (!inside_other) centres[r].push_back(static_cast<uint32_t>(i));
@@ -129,7 +135,10 @@ uint16_t DistanceMaps::face_max(const std::vector<uint16_t>& map, glm::ivec3 dim
             if (y < 0 || y >= dims.y) continue;
             for (int x = (k.x - 1) >> 1; x <= k.x >> 1; ++x) {
                 if (x < 0 || x >= dims.x) continue;
-                const size_t i = static_cast<size_t>(x) + static_cast<size_t>(dims.x) * (static_cast<size_t>(y) + static_cast<size_t>(dims.y) * static_cast<size_t>(z));
+                const size_t i = static_cast<size_t>(x) +
+                                 static_cast<size_t>(dims.x) *
+                                     (static_cast<size_t>(y) +
+                                      static_cast<size_t>(dims.y) * static_cast<size_t>(z));
                 best = std::max(best, map[i]);
             }
         }

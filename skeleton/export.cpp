@@ -23,7 +23,8 @@ std::string json_triple(double a, double b, double c) {
 }
 
 std::string json_betti(const Betti& b) {
-    return "[" + std::to_string(b.b[0]) + ", " + std::to_string(b.b[1]) + ", " + std::to_string(b.b[2]) + "]";
+    return "[" + std::to_string(b.b[0]) + ", " + std::to_string(b.b[1]) + ", " +
+           std::to_string(b.b[2]) + "]";
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
@@ -36,9 +37,12 @@ std::string ply_text(const SkeletonGraph& graph) {
     std::ostringstream out;
     out.precision(9);
     out << "ply\nformat ascii 1.0\ncomment vkskel curvilinear skeleton\n"
-        << "element vertex " << graph.nodes.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-        << "element edge " << graph.edges.size() << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-    for (const SkeletonNode& n : graph.nodes) out << n.position.x << ' ' << n.position.y << ' ' << n.position.z << '\n';
+        << "element vertex " << graph.nodes.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\n"
+        << "element edge " << graph.edges.size()
+        << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+    for (const SkeletonNode& n : graph.nodes)
+        out << n.position.x << ' ' << n.position.y << ' ' << n.position.z << '\n';
     for (const auto& e : graph.edges) out << e[0] << ' ' << e[1] << '\n';
     return out.str();
 }
@@ -47,7 +51,8 @@ std::string stats_json_object(const Result& r) {
     const Stats& s = r.stats;
     std::ostringstream out;
     out.precision(9);
-    out << "{\"grid\": [" << r.grid.dims.x << ", " << r.grid.dims.y << ", " << r.grid.dims.z << "], "
+    out << "{\"grid\": [" << r.grid.dims.x << ", " << r.grid.dims.y << ", " << r.grid.dims.z
+        << "], "
         << "\"origin\": " << json_triple(r.grid.origin.x, r.grid.origin.y, r.grid.origin.z) << ", "
         << "\"voxel_size\": " << r.grid.voxel_size << ", "
         << "\"void_voxels\": " << s.void_voxels << ", "
@@ -77,7 +82,8 @@ void write_file_atomically(const std::string& path, std::span<const uint8_t> byt
     {
         std::ofstream out(temp, std::ios::binary | std::ios::trunc);
         if (!out) fail(path, std::strerror(errno));
-        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  static_cast<std::streamsize>(bytes.size()));
         out.flush();
         if (!out) {
             std::error_code ignored;
@@ -95,7 +101,8 @@ void write_file_atomically(const std::string& path, std::span<const uint8_t> byt
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-    write_file_atomically(path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+    write_file_atomically(
+        path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
 void write_ply(const std::string& path, const SkeletonGraph& graph) {

@@ -25,7 +25,8 @@ PresentCells collect_cells(const CellGrid& thin, WorkerPool& pool) {
     PresentCells all;
     for (int d = 0; d < 3; ++d) {
         for (const PresentCells& p : partial) {
-            all.by_dimension[d].insert(all.by_dimension[d].end(), p.by_dimension[d].begin(), p.by_dimension[d].end());
+            all.by_dimension[d].insert(all.by_dimension[d].end(), p.by_dimension[d].begin(),
+                                       p.by_dimension[d].end());
         }
     }
     return all;
@@ -39,7 +40,8 @@ std::vector<uint32_t> square_corners(const CellGrid& thin, const std::vector<uin
         const CellNeighbours& table = thin.neighbours(thin.state(square));
         // faces[0..1] and faces[2..3] are the ± moves along the two odd axes.
         for (int a = 0; a < 2; ++a) {
-            for (int b = 2; b < 4; ++b) corners.push_back(static_cast<uint32_t>(square + table.faces[a] + table.faces[b]));
+            for (int b = 2; b < 4; ++b)
+                corners.push_back(static_cast<uint32_t>(square + table.faces[a] + table.faces[b]));
         }
     }
     std::sort(corners.begin(), corners.end());
@@ -49,14 +51,17 @@ std::vector<uint32_t> square_corners(const CellGrid& thin, const std::vector<uin
 
 int32_t find_node(const std::vector<uint32_t>& node_cells, uint32_t cell) {
     auto it = std::lower_bound(node_cells.begin(), node_cells.end(), cell);
-    return it != node_cells.end() && *it == cell ? static_cast<int32_t>(it - node_cells.begin()) : -1;
+    return it != node_cells.end() && *it == cell ? static_cast<int32_t>(it - node_cells.begin())
+                                                 : -1;
 }
 
 // Adjacency lists in CSR form from the edge list.
 void build_adjacency(SkeletonGraph& graph) {
     graph.adjacency_start.assign(graph.nodes.size() + 1, 0);
-    for (const auto& e : graph.edges) ++graph.adjacency_start[e[0] + 1], ++graph.adjacency_start[e[1] + 1];
-    for (size_t n = 0; n < graph.nodes.size(); ++n) graph.adjacency_start[n + 1] += graph.adjacency_start[n];
+    for (const auto& e : graph.edges)
+        ++graph.adjacency_start[e[0] + 1], ++graph.adjacency_start[e[1] + 1];
+    for (size_t n = 0; n < graph.nodes.size(); ++n)
+        graph.adjacency_start[n + 1] += graph.adjacency_start[n];
     graph.adjacency.resize(graph.edges.size() * 2);
     std::vector<uint32_t> fill(graph.adjacency_start.begin(), graph.adjacency_start.end() - 1);
     for (const auto& e : graph.edges) {

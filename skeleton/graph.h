@@ -28,7 +28,8 @@ struct SkeletonGraph {
     std::vector<int32_t> adjacency;
 
     std::span<const int32_t> neighbours(int32_t node) const {
-        return {adjacency.data() + adjacency_start[node], adjacency.data() + adjacency_start[node + 1]};
+        return {adjacency.data() + adjacency_start[node],
+                adjacency.data() + adjacency_start[node + 1]};
     }
 };
 

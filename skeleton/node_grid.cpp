@@ -13,7 +13,8 @@ constexpr int32_t k_blocked = -2;
 class PaddedLabels {
 public:
     PaddedLabels(const VoxelGrid& grid, const std::vector<uint8_t>& void_mask)
-        : m_dims(grid.dims + 2), m_labels(static_cast<size_t>(m_dims.x) * m_dims.y * m_dims.z, k_blocked) {
+        : m_dims(grid.dims + 2),
+          m_labels(static_cast<size_t>(m_dims.x) * m_dims.y * m_dims.z, k_blocked) {
         for (int z = 0; z < grid.dims.z; ++z) {
             for (int y = 0; y < grid.dims.y; ++y) {
                 for (int x = 0; x < grid.dims.x; ++x) {
@@ -23,9 +24,14 @@ public:
         }
     }
     size_t index(glm::ivec3 v) const {
-        return static_cast<size_t>(v.x + 1) + static_cast<size_t>(m_dims.x) * (static_cast<size_t>(v.y + 1) + static_cast<size_t>(m_dims.y) * static_cast<size_t>(v.z + 1));
+        return static_cast<size_t>(v.x + 1) +
+               static_cast<size_t>(m_dims.x) *
+                   (static_cast<size_t>(v.y + 1) +
+                    static_cast<size_t>(m_dims.y) * static_cast<size_t>(v.z + 1));
     }
-    int64_t stride(int axis) const { return axis == 0 ? 1 : axis == 1 ? m_dims.x : static_cast<int64_t>(m_dims.x) * m_dims.y; }
+    int64_t stride(int axis) const {
+        return axis == 0 ? 1 : axis == 1 ? m_dims.x : static_cast<int64_t>(m_dims.x) * m_dims.y;
+    }
     int32_t& operator[](size_t i) { return m_labels[i]; }
 
 private:
@@ -34,7 +40,8 @@ private:
 };
 
 // BFS from the queue, labelling unassigned neighbours (given offsets) with their parent's node.
-void spread(PaddedLabels& labels, std::vector<uint32_t>& queue, const std::vector<int64_t>& offsets) {
+void spread(PaddedLabels& labels, std::vector<uint32_t>& queue,
+            const std::vector<int64_t>& offsets) {
     for (size_t head = 0; head < queue.size(); ++head) {
         const uint32_t v = queue[head];
         const int32_t node = labels[v];
@@ -74,7 +81,8 @@ std::vector<int32_t> build_node_grid(const VoxelGrid& grid, const std::vector<ui
     for (int dz = -1; dz <= 1; ++dz) {
         for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
-                const int64_t o = dx * labels.stride(0) + dy * labels.stride(1) + dz * labels.stride(2);
+                const int64_t o =
+                    dx * labels.stride(0) + dy * labels.stride(1) + dz * labels.stride(2);
                 if (o == 0) continue;
                 all.push_back(o);
                 if (std::abs(dx) + std::abs(dy) + std::abs(dz) == 1) six.push_back(o);

@@ -1,8 +1,8 @@
 #include "skeleton/skeleton.h"
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -23,10 +23,15 @@ namespace {
 class StageTimer {
 public:
     StageTimer(Stats& stats, double StageSeconds::*field)
-        : m_stats(stats), m_field(field), m_start(std::chrono::steady_clock::now()), m_cpu_start(std::clock()) {}
+        : m_stats(stats),
+          m_field(field),
+          m_start(std::chrono::steady_clock::now()),
+          m_cpu_start(std::clock()) {}
     ~StageTimer() {
-        m_stats.seconds.*m_field += std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-        m_stats.cpu_seconds.*m_field += static_cast<double>(std::clock() - m_cpu_start) / CLOCKS_PER_SEC;
+        m_stats.seconds.*m_field +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+        m_stats.cpu_seconds.*m_field +=
+            static_cast<double>(std::clock() - m_cpu_start) / CLOCKS_PER_SEC;
     }
     StageTimer(const StageTimer&) = delete;
     StageTimer& operator=(const StageTimer&) = delete;
@@ -52,7 +57,8 @@ uint64_t available_memory() {
 
 std::string gib(uint64_t bytes) {
     char text[32];
-    std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / (1024.0 * 1024.0 * 1024.0));
+    std::snprintf(text, sizeof text, "%.1f GiB",
+                  static_cast<double>(bytes) / (1024.0 * 1024.0 * 1024.0));
     return text;
 }
 
@@ -114,7 +120,8 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
     if (options.online) {
         maps = distance_stage(r, pool);
         StageTimer timer(r.stats, &StageSeconds::collapse);
-        r.stats.thin_iterations = thin_online(r.complex, maps, rule, pool, &r.stats.loc1_edges).iterations;
+        r.stats.thin_iterations =
+            thin_online(r.complex, maps, rule, pool, &r.stats.loc1_edges).iterations;
     } else {
         thin_two_runs(r, maps, rule, options.overlap && pool.size() > 1, pool);
     }
@@ -126,8 +133,11 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
         StageTimer timer(r.stats, &StageSeconds::node_grid);
         r.node_grid = build_node_grid(r.grid, r.void_mask, r.graph);
     }
-    r.stats.seconds.skeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - r.stats.seconds.betti;
-    r.stats.cpu_seconds.skeleton = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC - r.stats.cpu_seconds.betti;
+    r.stats.seconds.skeleton =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+        r.stats.seconds.betti;
+    r.stats.cpu_seconds.skeleton =
+        static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC - r.stats.cpu_seconds.betti;
     if (options.compute_betti) {
         StageTimer timer(r.stats, &StageSeconds::betti);
         r.stats.betti_skeleton = betti_numbers(r.complex, pool);
@@ -153,14 +163,16 @@ void check_memory(glm::ivec3 dims, uint64_t limit) {
     if (cells >= (uint64_t{1} << 32)) {
         throw SkeletonError(SkeletonError::Kind::too_large,
                             "a " + dims_text(dims) + " voxel grid has " + std::to_string(cells) +
-                                " Khalimsky cells, more than the 4294967295 this build can index; use fewer voxels");
+                                " Khalimsky cells, more than the 4294967295 this build can index; "
+                                "use fewer voxels");
     }
     const uint64_t need = estimate_memory(dims);
     const uint64_t have = limit ? limit : available_memory();
     if (have && need > have) {
         throw SkeletonError(SkeletonError::Kind::too_large,
                             "a " + dims_text(dims) + " voxel grid needs about " + gib(need) +
-                                " for the skeleton, more than the " + gib(have) + " available; use fewer voxels");
+                                " for the skeleton, more than the " + gib(have) +
+                                " available; use fewer voxels");
     }
 }
 
@@ -189,7 +201,9 @@ Result build_skeleton(std::span<const glm::vec3> triangle_positions,
         std::ostringstream where;
         where << "(" << seeds[s].x << ", " << seeds[s].y << ", " << seeds[s].z << ")";
         throw SkeletonError(SkeletonError::Kind::seed_outside,
-                            "seed " + std::to_string(s) + " at " + where.str() + " lies in no empty component of the voxelized scene", s);
+                            "seed " + std::to_string(s) + " at " + where.str() +
+                                " lies in no empty component of the voxelized scene",
+                            s);
     }
     if (r.stats.void_voxels == 0) {
         throw SkeletonError(SkeletonError::Kind::seed_outside,
@@ -202,7 +216,8 @@ Result build_skeleton(std::span<const glm::vec3> triangle_positions,
 Result build_skeleton_from_void(const VoxelGrid& grid, std::vector<uint8_t> void_mask,
                                 const Options& options) {
     if (void_mask.size() != grid.voxel_count()) {
-        throw SkeletonError(SkeletonError::Kind::bad_input, "the void mask does not match the grid");
+        throw SkeletonError(SkeletonError::Kind::bad_input,
+                            "the void mask does not match the grid");
     }
     check_memory(grid.dims, options.memory_limit);
     Result r;

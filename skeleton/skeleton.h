@@ -21,15 +21,15 @@ struct Options {
     bool max_over_squares = false;  // LOC₁: max over squares' lifespans instead of Birth(e)
     bool online = false;            // decide protection during a single collapse run
     int threads = 0;                // 0: one per hardware thread
-    bool overlap = true;            // compute D and Ω on a thread of their own during the dates run
-    bool compute_betti = true;      // Betti numbers of the void and the skeleton in the stats
-    int required_seeds = 0;         // seeds [0, required_seeds) must lie in an empty component
-    uint64_t memory_limit = 0;      // bytes; 0: the memory available on this machine
+    bool overlap = true;        // compute D and Ω on a thread of their own during the dates run
+    bool compute_betti = true;  // Betti numbers of the void and the skeleton in the stats
+    int required_seeds = 0;     // seeds [0, required_seeds) must lie in an empty component
+    uint64_t memory_limit = 0;  // bytes; 0: the memory available on this machine
 };
 
 struct StageSeconds {
-    double voxelize = 0, complex = 0, dates = 0, distance = 0, loc1 = 0, collapse = 0,
-           graph = 0, node_grid = 0, betti = 0;
+    double voxelize = 0, complex = 0, dates = 0, distance = 0, loc1 = 0, collapse = 0, graph = 0,
+           node_grid = 0, betti = 0;
     // Everything after voxelization but the (optional) Betti numbers, end to end (stages may
     // overlap: D and Ω are computed while the dates run).
     double skeleton = 0;
@@ -48,17 +48,17 @@ struct Stats {
     uint32_t thin_iterations = 0;  // iterations of the constrained (or online) run
     uint64_t loc1_edges = 0;       // edges protected by LOC₁
     uint64_t memory_estimate = 0;  // bytes, the figure checked before allocating
-    StageSeconds seconds;      // wall clock
-    StageSeconds cpu_seconds;  // process CPU time (all threads)
+    StageSeconds seconds;          // wall clock
+    StageSeconds cpu_seconds;      // process CPU time (all threads)
 };
 
 struct Result {
-    VoxelGrid grid;                   // dims, origin (voxel (0,0,0)'s min corner), voxel size
-    std::vector<uint8_t> void_mask;   // per voxel, 1 = void (kept components)
-    std::vector<uint16_t> distance;   // D per voxel (0 off the void)
-    CellGrid complex;                 // the thin complex (present bits), no cube
-    SkeletonGraph graph;              // nodes (world position, radius), edges, adjacency
-    std::vector<int32_t> node_grid;   // per voxel the nearest node, -1 off the void
+    VoxelGrid grid;                  // dims, origin (voxel (0,0,0)'s min corner), voxel size
+    std::vector<uint8_t> void_mask;  // per voxel, 1 = void (kept components)
+    std::vector<uint16_t> distance;  // D per voxel (0 off the void)
+    CellGrid complex;                // the thin complex (present bits), no cube
+    SkeletonGraph graph;             // nodes (world position, radius), edges, adjacency
+    std::vector<int32_t> node_grid;  // per voxel the nearest node, -1 off the void
     Stats stats;
 };
 

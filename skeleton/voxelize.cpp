@@ -51,7 +51,8 @@ private:
         const glm::dvec3 half = 0.5 * (hi - lo) + k_box_slack;
         if (!triangle_box_overlap(0.5 * (lo + hi), half, m_a, m_b, m_c)) return;
         if (first == last) {
-            std::atomic_ref<uint8_t>(m_solid[m_grid.index(first)]).store(1, std::memory_order_relaxed);
+            std::atomic_ref<uint8_t>(m_solid[m_grid.index(first)])
+                .store(1, std::memory_order_relaxed);
             return;
         }
         // Halve the longest side of the range.
@@ -86,8 +87,8 @@ struct DisjointSets {
 
 // Runs of empty voxels along x, row by row (row = y + ny * z), in CSR form.
 struct RowRuns {
-    std::vector<uint32_t> row_start;   // rows + 1
-    std::vector<glm::ivec2> runs;      // [x0, x1] inclusive
+    std::vector<uint32_t> row_start;  // rows + 1
+    std::vector<glm::ivec2> runs;     // [x0, x1] inclusive
 };
 
 RowRuns collect_runs(const VoxelGrid& grid, const std::vector<uint8_t>& solid) {
@@ -121,14 +122,17 @@ void unite_rows(const RowRuns& rr, size_t row_a, size_t row_b, DisjointSets& set
         const glm::ivec2 a = rr.runs[i], b = rr.runs[j];
         if (a.x <= b.y + 1 && b.x <= a.y + 1) sets.unite(i, j);
         // Advance the run that ends first.
-        if (a.y < b.y) ++i;
-        else ++j;
+        if (a.y < b.y)
+            ++i;
+        else
+            ++j;
     }
 }
 
 // The run of a row holding voxel x (binary search), or -1.
 int64_t run_of(const RowRuns& rr, size_t row, int x) {
-    auto first = rr.runs.begin() + rr.row_start[row], last = rr.runs.begin() + rr.row_start[row + 1];
+    auto first = rr.runs.begin() + rr.row_start[row],
+         last = rr.runs.begin() + rr.row_start[row + 1];
     auto it = std::lower_bound(first, last, x, [](glm::ivec2 run, int v) { return run.y < v; });
     if (it == last || it->x > x) return -1;
     return it - rr.runs.begin();
@@ -162,8 +166,9 @@ bool triangle_box_overlap(glm::dvec3 center, glm::dvec3 half, glm::dvec3 a, glm:
 
 VoxelGrid make_grid(std::span<const glm::vec3> triangle_positions, int voxels) {
     if (voxels < 2 || voxels > 16384) {
-        throw SkeletonError(SkeletonError::Kind::bad_input,
-                            "the voxel count must be between 2 and 16384, got " + std::to_string(voxels));
+        throw SkeletonError(
+            SkeletonError::Kind::bad_input,
+            "the voxel count must be between 2 and 16384, got " + std::to_string(voxels));
     }
     if (triangle_positions.size() < 3) {
         throw SkeletonError(SkeletonError::Kind::bad_input,
@@ -187,7 +192,8 @@ VoxelGrid make_grid(std::span<const glm::vec3> triangle_positions, int voxels) {
     VoxelGrid grid;
     grid.voxel_size = longest / static_cast<float>(voxels);
     for (int k = 0; k < 3; ++k) {
-        const int inner = std::max(1, static_cast<int>(std::ceil(extent[k] / grid.voxel_size - 1e-3f)));
+        const int inner =
+            std::max(1, static_cast<int>(std::ceil(extent[k] / grid.voxel_size - 1e-3f)));
         grid.dims[k] = inner + 2;
     }
     grid.origin = 0.5f * (lo + hi) - 0.5f * glm::vec3(grid.dims) * grid.voxel_size;
@@ -231,7 +237,8 @@ int64_t place_seed(const VoxelGrid& grid, const std::vector<uint8_t>& solid, glm
                 if (!grid.contains(v) || solid[grid.index(v)]) continue;
                 const glm::vec3 d = grid.voxel_center(v) - seed;
                 const float distance = glm::dot(d, d);
-                if (distance < best_distance) best_distance = distance, best = static_cast<int64_t>(grid.index(v));
+                if (distance < best_distance)
+                    best_distance = distance, best = static_cast<int64_t>(grid.index(v));
             }
         }
     }
@@ -247,12 +254,16 @@ VoidSelection select_void(const VoxelGrid& grid, const std::vector<uint8_t>& sol
     const int ny = grid.dims.y, nz = grid.dims.z;
     for (int z = 0; z < nz; ++z) {
         for (int y = 0; y < ny; ++y) {
-            const size_t row = static_cast<size_t>(y) + static_cast<size_t>(ny) * static_cast<size_t>(z);
+            const size_t row =
+                static_cast<size_t>(y) + static_cast<size_t>(ny) * static_cast<size_t>(z);
             const int neighbours[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
             for (const auto& d : neighbours) {
                 const int y2 = y + d[0], z2 = z + d[1];
                 if (y2 < 0 || y2 >= ny || z2 >= nz) continue;
-                unite_rows(rr, row, static_cast<size_t>(y2) + static_cast<size_t>(ny) * static_cast<size_t>(z2), sets);
+                unite_rows(
+                    rr, row,
+                    static_cast<size_t>(y2) + static_cast<size_t>(ny) * static_cast<size_t>(z2),
+                    sets);
             }
         }
     }
@@ -264,7 +275,8 @@ VoidSelection select_void(const VoxelGrid& grid, const std::vector<uint8_t>& sol
         result.seed_voxels.push_back(voxel);
         if (voxel < 0) continue;
         const glm::ivec3 v = grid.coords(static_cast<size_t>(voxel));
-        const int64_t run = run_of(rr, static_cast<size_t>(v.y) + static_cast<size_t>(ny) * static_cast<size_t>(v.z), v.x);
+        const int64_t run = run_of(
+            rr, static_cast<size_t>(v.y) + static_cast<size_t>(ny) * static_cast<size_t>(v.z), v.x);
         if (run >= 0) keep[sets.find(static_cast<uint32_t>(run))] = 1;
     }
     // Write the kept runs into the mask and count components and voxels.

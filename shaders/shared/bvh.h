@@ -1,13 +1,14 @@
 // The BVH as both the host and the kernels see it: the flattened layout (std430), its binding
 // numbers, and the traversal, written once in the common subset of GLSL and C++ (prelude.h).
 //
-// Layout. A 4-wide BVH with quantised child bounds (one 64-byte node tests four boxes; on
-// lavapipe every 32-bit load costs a gather, so fewer words per box is what counts). Node 0 is
-// the root. A node stores, for each of its (up to) four children c:
+// Layout. A 4-wide BVH with quantised child bounds: one 64-byte node (14 words read) tests four
+// boxes, where a binary node with float bounds reads 8 words a box; on lavapipe loads are the
+// main cost. Node 0 is the root. A node stores, for each of its (up to) four children c:
 //   - its bounds, quantised to 8 bits per plane on a grid of the node: the min corner is
 //     origin + q * 2^e per axis, q = byte c of lo.x / lo.y / lo.z (max corner: hi), and the
 //     exponent fields e + 127 are the bytes 0..2 of `exponents`. Quantisation rounds outwards
-//     from bounds already padded by a few ulps (bvh.cpp), so rays lying in a face still enter;
+//     from bounds already padded by 2^-20 of each coordinate (bvh.cpp), so rays lying in a
+//     face still enter;
 //   - its reference, children[c]: a node index for an interior child; for a leaf, BVH_LEAF_BIT
 //     | count << BVH_LEAF_COUNT_SHIFT | first triangle (count 0 marks an unused slot).
 // Leaves own contiguous runs of BvhTriangle, at most kBvhMaxLeafSize (host/bvh.h) each.

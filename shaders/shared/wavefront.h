@@ -20,7 +20,9 @@ const uint BINDING_RAY_QUEUE = 8u;       // uint[] path indices
 const uint BINDING_MATERIAL_QUEUE = 9u;  // uint[] path indices
 const uint BINDING_SHADOW_QUEUE = 10u;   // ShadowRay[]
 const uint BINDING_FILM = 11u;           // FilmPixel[]
-const uint BINDING_COUNT = 12u;
+const uint BINDING_NODE_GRID = 12u;      // int[] per voxel: nearest skeleton node, or -1
+const uint BINDING_IMPORTANCE = 13u;     // vec4[] per (node, guided light): xyz point, w = valid
+const uint BINDING_COUNT = 14u;
 
 const uint WORKGROUP_SIZE = 64u;
 
@@ -40,6 +42,8 @@ const uint DIMENSIONS_PER_BOUNCE = 16u;
 
 // RenderParams.flags
 const uint RENDER_NEE = 1u;
+const uint RENDER_GUIDE = 2u;             // skeleton guidance on
+const uint RENDER_GUIDE_VISIBILITY = 4u;  // fall back to the BRDF when imp_n is not visible
 
 // PathState.direction.w flags
 const uint PATH_SPECULAR_BOUNCE = 1u;
@@ -52,6 +56,10 @@ struct RenderParams {
     vec4 camera_up;         // xyz unit
     uvec4 image;            // x width, y height, z seed, w flags
     uvec4 limits;           // x max depth, y light count, z rr start depth, w unused
+    vec4 guide_origin;      // skeleton grid: xyz world position of voxel (0,0,0)'s corner, w voxel size
+    uvec4 guide_dims;       // xyz voxels, w = guided lights (at most GUIDE_MAX_LOBES)
+    vec4 guide_settings;    // x = c (probability of the skeleton lobe), y = exponent s
+    vec4 guide_weights;     // choice probability q_L of each guided light
 };
 
 // Per dispatch.
@@ -109,7 +117,8 @@ SHARED_END
 #ifdef __cplusplus
 #include <cstddef>
 namespace vkskel::shared {
-static_assert(sizeof(RenderParams) == 96 && offsetof(RenderParams, image) == 64);
+static_assert(sizeof(RenderParams) == 160 && offsetof(RenderParams, image) == 64);
+static_assert(offsetof(RenderParams, guide_origin) == 96 && offsetof(RenderParams, guide_weights) == 144);
 static_assert(sizeof(WavefrontPush) == 32);
 static_assert(sizeof(PathState) == 112 && offsetof(PathState, hit) == 64);
 static_assert(sizeof(ShadowRay) == 48);

@@ -44,7 +44,8 @@ double voxelize_seconds(int n, int threads) {
     const VoxelGrid grid = make_grid(tris, n);
     WorkerPool pool(threads);
     const std::vector<uint8_t> solid = voxelize_solid(grid, tris, pool);
-    const VoidSelection selection = select_void(grid, solid, std::vector<glm::vec3>{{3.0f, 2.0f, 3.0f}});
+    const VoidSelection selection =
+        select_void(grid, solid, std::vector<glm::vec3>{{3.0f, 2.0f, 3.0f}});
     if (selection.void_voxels == 0) std::fprintf(stderr, "voxelize: no void\n");
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -59,7 +60,10 @@ double peak_mib() {
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: %s VOLUME SIZE [--online] [--squares] [--threads N] [--repeat N] [--void-out FILE]\n", argv[0]);
+        std::fprintf(stderr,
+                     "usage: %s VOLUME SIZE [--online] [--squares] [--threads N] [--repeat N] "
+                     "[--void-out FILE]\n",
+                     argv[0]);
         return 2;
     }
     const std::string name = argv[1];
@@ -71,36 +75,54 @@ int main(int argc, char** argv) {
     bool cpu = false;
     for (int a = 3; a < argc; ++a) {
         const std::string arg = argv[a];
-        if (arg == "--online") options.online = true;
-        else if (arg == "--squares") options.max_over_squares = true;
-        else if (arg == "--betti") options.compute_betti = true;
-        else if (arg == "--cpu") cpu = true, options.overlap = false;
-        else if (arg == "--no-overlap") options.overlap = false;
-        else if (arg == "--threads" && a + 1 < argc) options.threads = std::atoi(argv[++a]);
-        else if (arg == "--repeat" && a + 1 < argc) repeat = std::atoi(argv[++a]);
-        else if (arg == "--void-out" && a + 1 < argc) void_out = argv[++a];
+        if (arg == "--online")
+            options.online = true;
+        else if (arg == "--squares")
+            options.max_over_squares = true;
+        else if (arg == "--betti")
+            options.compute_betti = true;
+        else if (arg == "--cpu")
+            cpu = true, options.overlap = false;
+        else if (arg == "--no-overlap")
+            options.overlap = false;
+        else if (arg == "--threads" && a + 1 < argc)
+            options.threads = std::atoi(argv[++a]);
+        else if (arg == "--repeat" && a + 1 < argc)
+            repeat = std::atoi(argv[++a]);
+        else if (arg == "--void-out" && a + 1 < argc)
+            void_out = argv[++a];
     }
     // The volume's void, built the way voxelization would leave it (timed as "voxelize").
     const auto start = std::chrono::steady_clock::now();
     const testing::Volume volume = make(name, size);
-    const double make_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double make_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!void_out.empty()) {
-        std::ofstream(void_out, std::ios::binary).write(reinterpret_cast<const char*>(volume.void_mask.data()), static_cast<std::streamsize>(volume.void_mask.size()));
+        std::ofstream(void_out, std::ios::binary)
+            .write(reinterpret_cast<const char*>(volume.void_mask.data()),
+                   static_cast<std::streamsize>(volume.void_mask.size()));
     }
     const double voxelize = voxelize_seconds(size, options.threads);
-    std::printf("volume\tgrid\tvoid_voxels\tvoxelize\tcomplex\tdates\tdistance\tloc1\tcollapse\tgraph\tnode_grid\tskeleton\tnodes\tedges\titerations\tpeak_mib\tbetti\n");
+    std::printf(
+        "volume\tgrid\tvoid_"
+        "voxels\tvoxelize\tcomplex\tdates\tdistance\tloc1\tcollapse\tgraph\tnode_"
+        "grid\tskeleton\tnodes\tedges\titerations\tpeak_mib\tbetti\n");
     for (int r = 0; r < repeat; ++r) {
         const Result result = build_skeleton_from_void(volume.grid, volume.void_mask, options);
         const StageSeconds& t = cpu ? result.stats.cpu_seconds : result.stats.seconds;
         const glm::ivec3 d = result.grid.dims;
-        std::printf("%s\t%dx%dx%d\t%llu\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\t%zu\t%u+%u\t%.0f\t%s\n",
-                    name.c_str(), d.x, d.y, d.z, static_cast<unsigned long long>(result.stats.void_voxels),
-                    voxelize, t.complex, t.dates, t.distance, t.loc1, t.collapse, t.graph, t.node_grid, t.skeleton,
-                    result.graph.nodes.size(), result.graph.edges.size(), result.stats.date_iterations,
-                    result.stats.thin_iterations, peak_mib(),
-                    options.compute_betti
-                        ? (std::to_string(result.stats.betti_skeleton.b[0]) + "," + std::to_string(result.stats.betti_skeleton.b[1]) + "," + std::to_string(result.stats.betti_skeleton.b[2])).c_str()
-                        : "-");
+        std::printf(
+            "%s\t%dx%dx%d\t%llu\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\t%zu\t%"
+            "u+%u\t%.0f\t%s\n",
+            name.c_str(), d.x, d.y, d.z, static_cast<unsigned long long>(result.stats.void_voxels),
+            voxelize, t.complex, t.dates, t.distance, t.loc1, t.collapse, t.graph, t.node_grid,
+            t.skeleton, result.graph.nodes.size(), result.graph.edges.size(),
+            result.stats.date_iterations, result.stats.thin_iterations, peak_mib(),
+            options.compute_betti ? (std::to_string(result.stats.betti_skeleton.b[0]) + "," +
+                                     std::to_string(result.stats.betti_skeleton.b[1]) + "," +
+                                     std::to_string(result.stats.betti_skeleton.b[2]))
+                                        .c_str()
+                                  : "-");
     }
     std::fprintf(stderr, "(volume built in %.3f s)\n", make_seconds);
     return 0;

@@ -18,9 +18,18 @@ struct RefComplex {
     std::vector<uint8_t> present, protect;
     std::vector<uint16_t> death;  // 0: not in X, k_never: still there
 
-    size_t index(glm::ivec3 c) const { return static_cast<size_t>(c.x) + static_cast<size_t>(k.x) * (static_cast<size_t>(c.y) + static_cast<size_t>(k.y) * static_cast<size_t>(c.z)); }
-    glm::ivec3 coords(size_t i) const { return {static_cast<int>(i % k.x), static_cast<int>(i / k.x % k.y), static_cast<int>(i / k.x / k.y)}; }
-    bool inside(glm::ivec3 c) const { return c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < k.x && c.y < k.y && c.z < k.z; }
+    size_t index(glm::ivec3 c) const {
+        return static_cast<size_t>(c.x) +
+               static_cast<size_t>(k.x) *
+                   (static_cast<size_t>(c.y) + static_cast<size_t>(k.y) * static_cast<size_t>(c.z));
+    }
+    glm::ivec3 coords(size_t i) const {
+        return {static_cast<int>(i % k.x), static_cast<int>(i / k.x % k.y),
+                static_cast<int>(i / k.x / k.y)};
+    }
+    bool inside(glm::ivec3 c) const {
+        return c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < k.x && c.y < k.y && c.z < k.z;
+    }
     static int dim(glm::ivec3 c) { return (c.x & 1) + (c.y & 1) + (c.z & 1); }
 
     // Present cofaces of c (even coordinate moved by ±1).

@@ -50,7 +50,11 @@ public:
         ASSERT_GE(step, m_last_step) << "steps out of order";
         m_last_step = step;
         const glm::ivec3 k = m_grid.khalimsky_dims();
-        ASSERT_TRUE(m_in_l[static_cast<size_t>(cf.x) + static_cast<size_t>(k.x) * (static_cast<size_t>(cf.y) + static_cast<size_t>(k.y) * static_cast<size_t>(cf.z))]) << "f not in L";
+        ASSERT_TRUE(m_in_l[static_cast<size_t>(cf.x) +
+                           static_cast<size_t>(k.x) *
+                               (static_cast<size_t>(cf.y) +
+                                static_cast<size_t>(k.y) * static_cast<size_t>(cf.z))])
+            << "f not in L";
     }
     void became_facet(uint32_t, uint32_t, int) {}
 
@@ -102,7 +106,8 @@ TEST(Collapse, AgreesWithTheLiteralAlgorithm) {
         PlainPolicy policy;
         DirCollapse<PlainPolicy>(grid, policy, pool, seed % 4 == 0 ? 2 : 4096).run(layers);
         for (size_t i = 0; i < ref.present.size(); ++i) {
-            ASSERT_EQ(grid.present(grid.index(ref.coords(i))), ref.present[i] != 0) << "seed " << seed;
+            ASSERT_EQ(grid.present(grid.index(ref.coords(i))), ref.present[i] != 0)
+                << "seed " << seed;
         }
     }
 }

@@ -41,7 +41,8 @@ TEST(Complex, CellsArePresentExactlyWhenAVoxelAroundThemIsVoid) {
                 for (int z = (c - 1) >> 1; z <= c >> 1; ++z)
                     for (int y = (b - 1) >> 1; y <= b >> 1; ++y)
                         for (int x = (a - 1) >> 1; x <= a >> 1; ++x)
-                            if (v.grid.contains({x, y, z}) && v.void_mask[v.grid.index(x, y, z)]) any = true;
+                            if (v.grid.contains({x, y, z}) && v.void_mask[v.grid.index(x, y, z)])
+                                any = true;
                 ASSERT_EQ(grid.present(grid.index({a, b, c})), any) << a << " " << b << " " << c;
             }
         }
@@ -65,8 +66,9 @@ TEST(Complex, NeighbourTablesMatchTheDefinitions) {
 
 TEST(Betti, OfTheSyntheticVolumes) {
     WorkerPool pool(2);
-    for (const Volume& v : {testing::room_with_boxes(24), testing::two_rooms(24), testing::room_with_torus(24),
-                            testing::four_pillars(24), testing::corridor_maze(24)}) {
+    for (const Volume& v :
+         {testing::room_with_boxes(24), testing::two_rooms(24), testing::room_with_torus(24),
+          testing::four_pillars(24), testing::corridor_maze(24)}) {
         const Betti b = betti_numbers(complex_of(v, pool), pool);
         EXPECT_EQ(b.b, v.betti) << v.name;
         EXPECT_EQ(b.euler, v.betti[0] - v.betti[1] + v.betti[2]) << v.name;
@@ -75,16 +77,18 @@ TEST(Betti, OfTheSyntheticVolumes) {
 
 TEST(Betti, HollowBallHasACavityAndTwoBallsTwoComponents) {
     WorkerPool pool(1);
-    const Volume shell = testing::make_volume("shell", {12, 12, 12}, {1, 0, 1}, [](int x, int y, int z) {
-        return !testing::in_box(x, y, z, {4, 4, 4}, {7, 7, 7});
-    });
+    const Volume shell =
+        testing::make_volume("shell", {12, 12, 12}, {1, 0, 1}, [](int x, int y, int z) {
+            return !testing::in_box(x, y, z, {4, 4, 4}, {7, 7, 7});
+        });
     EXPECT_EQ(betti_numbers(complex_of(shell, pool), pool).b, shell.betti);
-    const Volume two = testing::make_volume("two", {12, 6, 6}, {2, 0, 0}, [](int x, int, int) { return x != 5; });
+    const Volume two =
+        testing::make_volume("two", {12, 6, 6}, {2, 0, 0}, [](int x, int, int) { return x != 5; });
     EXPECT_EQ(betti_numbers(complex_of(two, pool), pool).b, two.betti);
     // Voxels touching along an edge only are one component of the complex.
-    const Volume diagonal = testing::make_volume("diagonal", {4, 4, 3}, {1, 0, 0}, [](int x, int y, int) {
-        return (x == 1 && y == 1) || (x == 2 && y == 2);
-    });
+    const Volume diagonal = testing::make_volume(
+        "diagonal", {4, 4, 3}, {1, 0, 0},
+        [](int x, int y, int) { return (x == 1 && y == 1) || (x == 2 && y == 2); });
     EXPECT_EQ(betti_numbers(complex_of(diagonal, pool), pool).b, diagonal.betti);
 }
 

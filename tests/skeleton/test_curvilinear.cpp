@@ -27,9 +27,11 @@ Prepared prepare(const Volume& v, WorkerPool& pool) {
 
 TEST(Curvilinear, ShortcutGivesTheRunFromX) {
     WorkerPool pool(2);
-    std::vector<Volume> volumes = {testing::tube(40, 3.5f), testing::room_with_torus(20), testing::corridor_maze(24),
-                                   testing::four_pillars(20), testing::random_blobs(20, 4, 14)};
-    for (unsigned seed = 1; seed <= 16; ++seed) volumes.push_back(testing::random_voxels({10, 9, 10}, seed, 0.7f));
+    std::vector<Volume> volumes = {testing::tube(40, 3.5f), testing::room_with_torus(20),
+                                   testing::corridor_maze(24), testing::four_pillars(20),
+                                   testing::random_blobs(20, 4, 14)};
+    for (unsigned seed = 1; seed <= 16; ++seed)
+        volumes.push_back(testing::random_voxels({10, 9, 10}, seed, 0.7f));
     for (const Volume& v : volumes) {
         for (Loc1Rule rule : {Loc1Rule::birth, Loc1Rule::max_over_squares}) {
             Prepared a = prepare(v, pool);
@@ -79,7 +81,8 @@ void expect_rule(const Volume& v, size_t& immortal, size_t& on_threshold) {
 TEST(Curvilinear, KeptEdgesFollowTheRule) {
     size_t immortal = 0, on_threshold = 0;
     expect_rule(testing::room_with_torus(20), immortal, on_threshold);
-    for (unsigned seed = 1; seed <= 6; ++seed) expect_rule(testing::random_blobs(20, seed, 14), immortal, on_threshold);
+    for (unsigned seed = 1; seed <= 6; ++seed)
+        expect_rule(testing::random_blobs(20, seed, 14), immortal, on_threshold);
     expect_rule(testing::tube(40, 3.5f), immortal, on_threshold);
     EXPECT_GT(immortal, 0u);
     EXPECT_GT(on_threshold, 0u) << "some edge must sit exactly on the threshold";
@@ -94,7 +97,8 @@ TEST(Curvilinear, WStaysWhole) {
     for (uint32_t e : edges) {
         ASSERT_TRUE(p.grid.present(e));
         const CellNeighbours& n = p.grid.neighbours(p.grid.state(e));
-        for (int f = 0; f < n.face_count; ++f) ASSERT_TRUE(p.grid.present(static_cast<uint32_t>(e + n.faces[f])));
+        for (int f = 0; f < n.face_count; ++f)
+            ASSERT_TRUE(p.grid.present(static_cast<uint32_t>(e + n.faces[f])));
     }
     EXPECT_EQ(p.grid.count_by_dimension(pool)[3], 0u);
 }

@@ -46,7 +46,8 @@ TEST(Dates, SingleVoxel) {
 // waits for iteration 2, where it is a border cube.
 TEST(Dates, BlockPeelsOneLayerPerIteration) {
     WorkerPool pool(1);
-    const Volume v = testing::make_volume("block", {5, 5, 5}, {1, 0, 0}, [](int, int, int) { return true; });
+    const Volume v =
+        testing::make_volume("block", {5, 5, 5}, {1, 0, 0}, [](int, int, int) { return true; });
     CellGrid grid = complex_of(v, pool);
     const CellGrid x0 = grid.clone();
     const DeathMap dates = compute_dates(grid, pool);
@@ -69,7 +70,8 @@ TEST(Dates, BlockPeelsOneLayerPerIteration) {
 // A ring of eight voxels: a loop of edges never dies, and everything else does.
 TEST(Dates, RingKeepsALoopForever) {
     WorkerPool pool(1);
-    const Volume ring = testing::make_volume("ring", {5, 3, 5}, {1, 1, 0}, [](int x, int, int z) { return !(x == 2 && z == 2); });
+    const Volume ring = testing::make_volume("ring", {5, 3, 5}, {1, 1, 0},
+                                             [](int x, int, int z) { return !(x == 2 && z == 2); });
     CellGrid grid = complex_of(ring, pool);
     const DeathMap dates = compute_dates(grid, pool);
     const std::array<uint64_t, 4> left = grid.count_by_dimension(pool);

@@ -24,7 +24,8 @@ std::vector<uint16_t> naive_distance(const Volume& v) {
     for (size_t i = 0; i < d.size(); ++i) {
         if (!v.void_mask[i]) continue;
         const glm::ivec3 x = g.coords(i);
-        int best = std::min({x.x + 1, x.y + 1, x.z + 1, g.dims.x - x.x, g.dims.y - x.y, g.dims.z - x.z});
+        int best =
+            std::min({x.x + 1, x.y + 1, x.z + 1, g.dims.x - x.x, g.dims.y - x.y, g.dims.z - x.z});
         for (size_t j = 0; j < d.size(); ++j) {
             if (!v.void_mask[j]) best = std::min(best, l1(x, g.coords(j)));
         }
@@ -49,7 +50,8 @@ std::vector<uint16_t> naive_opening(const Volume& v, const std::vector<uint16_t>
 TEST(Distance, DistanceMapMatchesTheDefinition) {
     WorkerPool pool(2);
     for (unsigned seed = 1; seed <= 4; ++seed) {
-        const Volume v = seed % 2 ? testing::random_voxels({11, 9, 10}, seed, 0.85f) : testing::random_blobs(12, seed, 5);
+        const Volume v = seed % 2 ? testing::random_voxels({11, 9, 10}, seed, 0.85f)
+                                  : testing::random_blobs(12, seed, 5);
         EXPECT_EQ(distance_map(v.grid.dims, v.void_mask, pool), naive_distance(v)) << v.name;
     }
 }
@@ -57,7 +59,8 @@ TEST(Distance, DistanceMapMatchesTheDefinition) {
 TEST(Distance, OpeningMatchesTheDefinition) {
     WorkerPool pool(1);
     for (unsigned seed = 1; seed <= 6; ++seed) {
-        const Volume v = seed % 2 ? testing::random_voxels({12, 11, 10}, seed, 0.9f) : testing::random_blobs(13, seed, 6);
+        const Volume v = seed % 2 ? testing::random_voxels({12, 11, 10}, seed, 0.9f)
+                                  : testing::random_blobs(13, seed, 6);
         const std::vector<uint16_t> d = distance_map(v.grid.dims, v.void_mask, pool);
         EXPECT_EQ(opening_map(v.grid.dims, d), naive_opening(v, d)) << v.name;
     }

@@ -27,8 +27,11 @@ TEST(Export, PlyHasVerticesAndEdges) {
     g.edges.push_back({0, 1});
     const std::string text = ply_text(g);
     EXPECT_EQ(text.rfind("ply\nformat ascii 1.0\n", 0), 0u);
-    EXPECT_NE(text.find("element vertex 2\nproperty float x\nproperty float y\nproperty float z\n"), std::string::npos);
-    EXPECT_NE(text.find("element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n1 2 3\n1.5 2 3\n0 1\n"), std::string::npos);
+    EXPECT_NE(text.find("element vertex 2\nproperty float x\nproperty float y\nproperty float z\n"),
+              std::string::npos);
+    EXPECT_NE(text.find("element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n1 "
+                        "2 3\n1.5 2 3\n0 1\n"),
+              std::string::npos);
 }
 
 TEST(Export, FilesAreWrittenWholeAndAtomically) {
@@ -42,12 +45,14 @@ TEST(Export, FilesAreWrittenWholeAndAtomically) {
     write_ply((dir / "s.ply").string(), r.graph);
     EXPECT_EQ(std::filesystem::file_size(dir / "void.raw"), r.grid.voxel_count());
     const glm::ivec3 k = 2 * r.grid.dims + 1;
-    EXPECT_EQ(std::filesystem::file_size(dir / "complex.raw"), static_cast<uintmax_t>(k.x) * k.y * k.z);
+    EXPECT_EQ(std::filesystem::file_size(dir / "complex.raw"),
+              static_cast<uintmax_t>(k.x) * k.y * k.z);
     // The raw complex: 1 where a face is present, with voxel (i,j,k) at (2i+1, 2j+1, 2k+1).
     const std::string raw = read(dir / "complex.raw");
     size_t present = 0;
     for (char c : raw) present += c == 1;
-    const std::array<uint64_t, 4> counts = r.complex.count_by_dimension(*std::make_unique<WorkerPool>(1));
+    const std::array<uint64_t, 4> counts =
+        r.complex.count_by_dimension(*std::make_unique<WorkerPool>(1));
     EXPECT_EQ(present, counts[0] + counts[1] + counts[2] + counts[3]);
     const std::string voids = read(dir / "void.raw");
     EXPECT_EQ(voids[v.grid.index(3, 3, 3)], 1);
@@ -55,7 +60,8 @@ TEST(Export, FilesAreWrittenWholeAndAtomically) {
     EXPECT_EQ(read(dir / "s.ply"), ply_text(r.graph));
     // Only the targets are left: no temporary file.
     size_t files = 0;
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file();
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        files += entry.is_regular_file();
     EXPECT_EQ(files, 3u);
     // An unwritable target fails with one line naming it.
     try {
@@ -72,8 +78,9 @@ TEST(Export, StatsObjectHasTheDesignKeys) {
     const testing::Volume v = testing::two_rooms(16);
     const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
     const std::string json = stats_json_object(r);
-    for (const char* key : {"\"grid\": [16, 8, 8]", "\"origin\": [", "\"voxel_size\": ", "\"void_voxels\": ", "\"nodes\": ",
-                            "\"edges\": ", "\"betti_void\": [1, 0, 0]", "\"betti_skeleton\": [1, 0, 0]"}) {
+    for (const char* key : {"\"grid\": [16, 8, 8]", "\"origin\": [",
+                            "\"voxel_size\": ", "\"void_voxels\": ", "\"nodes\": ", "\"edges\": ",
+                            "\"betti_void\": [1, 0, 0]", "\"betti_skeleton\": [1, 0, 0]"}) {
         EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
     }
 }

@@ -48,14 +48,16 @@ TEST(Homotopy, SyntheticVolumes) {
 
 TEST(Homotopy, RandomBlobs) {
     for (const Mode& mode : modes()) {
-        for (unsigned seed = 1; seed <= 4; ++seed) expect_homotopic(testing::random_blobs(22, seed, 16), mode.options, mode.name);
+        for (unsigned seed = 1; seed <= 4; ++seed)
+            expect_homotopic(testing::random_blobs(22, seed, 16), mode.options, mode.name);
     }
 }
 
 TEST(Homotopy, RandomVoxels) {
     Options options;
     options.threads = 2;
-    for (unsigned seed = 1; seed <= 6; ++seed) expect_homotopic(testing::random_voxels({12, 10, 11}, seed, 0.6f), options, "birth");
+    for (unsigned seed = 1; seed <= 6; ++seed)
+        expect_homotopic(testing::random_voxels({12, 10, 11}, seed, 0.6f), options, "birth");
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ TEST(Pipeline, RoomWithAPillar) {
     EXPECT_GT(r.stats.seconds.voxelize, 0.0);
     // The adjacency lists are the edges, both ways.
     size_t degree_sum = 0;
-    for (size_t n = 0; n < r.graph.nodes.size(); ++n) degree_sum += r.graph.neighbours(static_cast<int32_t>(n)).size();
+    for (size_t n = 0; n < r.graph.nodes.size(); ++n)
+        degree_sum += r.graph.neighbours(static_cast<int32_t>(n)).size();
     EXPECT_EQ(degree_sum, 2 * r.graph.edges.size());
 }
 

@@ -41,7 +41,8 @@ TEST(Shapes, TubeThinsToOneCurveAlongItsAxis) {
     const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
     ASSERT_FALSE(r.graph.nodes.empty());
     EXPECT_EQ(squares_of(r), 0u);
-    EXPECT_TRUE(is_one_path(r.graph)) << r.graph.nodes.size() << " nodes, " << r.graph.edges.size() << " edges";
+    EXPECT_TRUE(is_one_path(r.graph))
+        << r.graph.nodes.size() << " nodes, " << r.graph.edges.size() << " edges";
     // Every node within one voxel of the axis (vertices sit on voxel corners), and the
     // curve runs along most of the tube.
     const float centre = 0.5f * static_cast<float>(v.grid.dims.y);
@@ -65,9 +66,9 @@ TEST(Shapes, SlabGivesACurveNotASurface) {
 }
 
 TEST(Shapes, EveryVoidVoxelMapsToANodeAndEveryNodeIsInTheVoid) {
-    const std::vector<Volume> volumes = {testing::room_with_boxes(28), testing::two_rooms(28),
-                                         testing::room_with_torus(28), testing::four_pillars(28),
-                                         testing::corridor_maze(28), testing::random_blobs(22, 2, 16)};
+    const std::vector<Volume> volumes = {
+        testing::room_with_boxes(28), testing::two_rooms(28),     testing::room_with_torus(28),
+        testing::four_pillars(28),    testing::corridor_maze(28), testing::random_blobs(22, 2, 16)};
     for (const Volume& v : volumes) {
         const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
         ASSERT_FALSE(r.graph.nodes.empty()) << v.name;
@@ -86,7 +87,8 @@ TEST(Shapes, EveryVoidVoxelMapsToANodeAndEveryNodeIsInTheVoid) {
                 for (int dy = -1; dy <= 0; ++dy)
                     for (int dx = -1; dx <= 0; ++dx) {
                         const glm::ivec3 voxel = n.vertex / 2 + glm::ivec3(dx, dy, dz);
-                        in_void = in_void || (v.grid.contains(voxel) && v.void_mask[v.grid.index(voxel)]);
+                        in_void =
+                            in_void || (v.grid.contains(voxel) && v.void_mask[v.grid.index(voxel)]);
                     }
             EXPECT_TRUE(in_void) << v.name;
             EXPECT_GT(n.distance, 0) << v.name;
@@ -98,7 +100,8 @@ TEST(Shapes, EveryVoidVoxelMapsToANodeAndEveryNodeIsInTheVoid) {
                         glm::ivec3 square = n.vertex;
                         square[a] += da, square[(a + 1) % 3] += db;
                         const glm::ivec3 k = r.complex.khalimsky_dims();
-                        if (glm::all(glm::greaterThanEqual(square, glm::ivec3(0))) && glm::all(glm::lessThan(square, k))) {
+                        if (glm::all(glm::greaterThanEqual(square, glm::ivec3(0))) &&
+                            glm::all(glm::lessThan(square, k))) {
                             EXPECT_FALSE(r.complex.present(r.complex.index(square))) << v.name;
                         }
                     }

@@ -20,12 +20,15 @@ bool clipped_overlap(glm::dvec3 center, glm::dvec3 half, const std::vector<glm::
     for (int axis = 0; axis < 3 && !poly.empty(); ++axis) {
         for (int side : {-1, 1}) {
             const double bound = center[axis] + side * half[axis];
-            auto inside = [&](glm::dvec3 p) { return side < 0 ? p[axis] >= bound : p[axis] <= bound; };
+            auto inside = [&](glm::dvec3 p) {
+                return side < 0 ? p[axis] >= bound : p[axis] <= bound;
+            };
             std::vector<glm::dvec3> out;
             for (size_t i = 0; i < poly.size(); ++i) {
                 const glm::dvec3 a = poly[i], b = poly[(i + 1) % poly.size()];
                 if (inside(a)) out.push_back(a);
-                if (inside(a) != inside(b)) out.push_back(a + (b - a) * ((bound - a[axis]) / (b[axis] - a[axis])));
+                if (inside(a) != inside(b))
+                    out.push_back(a + (b - a) * ((bound - a[axis]) / (b[axis] - a[axis])));
             }
             poly = out;
         }
@@ -34,7 +37,8 @@ bool clipped_overlap(glm::dvec3 center, glm::dvec3 half, const std::vector<glm::
 }
 
 // Only the box axes and the triangle's plane (what the 9 edge axes add to).
-bool bounds_and_plane_overlap(glm::dvec3 center, glm::dvec3 half, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+bool bounds_and_plane_overlap(glm::dvec3 center, glm::dvec3 half, glm::dvec3 a, glm::dvec3 b,
+                              glm::dvec3 c) {
     const glm::dvec3 lo = glm::min(a, glm::min(b, c)), hi = glm::max(a, glm::max(b, c));
     for (int k = 0; k < 3; ++k) {
         if (lo[k] > center[k] + half[k] || hi[k] < center[k] - half[k]) return false;
@@ -126,10 +130,12 @@ TEST(Voxelize, NoPathOfEmptyVoxelsCrossesATiltedWall) {
     for (int voxels : {11, 16, 23}) {
         const VoxelGrid grid = make_grid(tris, voxels);
         const std::vector<uint8_t> solid = voxelize_solid(grid, tris, pool);
-        const VoidSelection s = select_void(grid, solid, std::vector<glm::vec3>{{1.0f, 1.0f, 2.0f}});
+        const VoidSelection s =
+            select_void(grid, solid, std::vector<glm::vec3>{{1.0f, 1.0f, 2.0f}});
         EXPECT_EQ(s.kept_components, 1u) << voxels;
         EXPECT_EQ(s.dropped_components, 1u) << voxels;
-        EXPECT_EQ(s.void_mask[static_cast<size_t>(place_seed(grid, solid, {3.0f, 3.0f, 2.0f}))], 0) << voxels;
+        EXPECT_EQ(s.void_mask[static_cast<size_t>(place_seed(grid, solid, {3.0f, 3.0f, 2.0f}))], 0)
+            << voxels;
     }
 }
 
@@ -145,7 +151,7 @@ TEST(Voxelize, OpenSceneKeepsTheSpaceAroundIt) {
     EXPECT_EQ(s.kept_components, 1u);
     EXPECT_EQ(s.dropped_components, 0u);
     EXPECT_TRUE(s.void_mask[grid.index({0, grid.dims.y - 1, 0})]);  // the margin above
-    EXPECT_FALSE(s.void_mask[grid.index({0, 0, 0})]);  // touches the floor's corner
+    EXPECT_FALSE(s.void_mask[grid.index({0, 0, 0})]);               // touches the floor's corner
 }
 
 TEST(Voxelize, SeedInASolidVoxelMovesToTheNearestEmptyOne) {

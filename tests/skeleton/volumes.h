@@ -37,7 +37,8 @@ inline Volume make_volume(std::string name, glm::ivec3 dims, std::array<int64_t,
     for (int z = 0; z < dims.z; ++z) {
         for (int y = 0; y < dims.y; ++y) {
             for (int x = 0; x < dims.x; ++x) {
-                const bool inside = x > 0 && y > 0 && z > 0 && x < dims.x - 1 && y < dims.y - 1 && z < dims.z - 1;
+                const bool inside =
+                    x > 0 && y > 0 && z > 0 && x < dims.x - 1 && y < dims.y - 1 && z < dims.z - 1;
                 v.void_mask[v.grid.index(x, y, z)] = inside && is_void(x, y, z);
             }
         }
@@ -118,7 +119,8 @@ inline Volume tube(int length, float radius) {
 
 // A flat slab: wide in x and z, thin in y.
 inline Volume slab(int n, int thickness) {
-    return make_volume("slab", {n, thickness + 2, n}, {1, 0, 0}, [](int, int, int) { return true; });
+    return make_volume("slab", {n, thickness + 2, n}, {1, 0, 0},
+                       [](int, int, int) { return true; });
 }
 
 // A ball.
@@ -135,14 +137,16 @@ inline Volume random_blobs(int n, unsigned seed, int count = 12) {
     std::mt19937 random(seed);
     std::uniform_real_distribution<float> position(2.0f, n - 2.0f), size(1.2f, n / 5.0f);
     std::vector<glm::vec4> balls;
-    for (int b = 0; b < count; ++b) balls.push_back({position(random), position(random), position(random), size(random)});
-    return make_volume("random blobs " + std::to_string(seed), {n, n, n}, {-1, -1, -1}, [=](int x, int y, int z) {
-        for (const glm::vec4& b : balls) {
-            const glm::vec3 d = glm::vec3(x + 0.5f, y + 0.5f, z + 0.5f) - glm::vec3(b);
-            if (glm::dot(d, d) <= b.w * b.w) return true;
-        }
-        return false;
-    });
+    for (int b = 0; b < count; ++b)
+        balls.push_back({position(random), position(random), position(random), size(random)});
+    return make_volume(
+        "random blobs " + std::to_string(seed), {n, n, n}, {-1, -1, -1}, [=](int x, int y, int z) {
+            for (const glm::vec4& b : balls) {
+                const glm::vec3 d = glm::vec3(x + 0.5f, y + 0.5f, z + 0.5f) - glm::vec3(b);
+                if (glm::dot(d, d) <= b.w * b.w) return true;
+            }
+            return false;
+        });
 }
 
 // Random voxels (each void with probability p): small, irregular complexes.
@@ -151,9 +155,13 @@ inline Volume random_voxels(glm::ivec3 dims, unsigned seed, float p) {
     std::bernoulli_distribution coin(p);
     std::vector<uint8_t> bits(static_cast<size_t>(dims.x) * dims.y * dims.z);
     for (uint8_t& b : bits) b = coin(random);
-    return make_volume("random voxels " + std::to_string(seed), dims, {-1, -1, -1}, [=](int x, int y, int z) {
-        return bits[static_cast<size_t>(x) + static_cast<size_t>(dims.x) * (static_cast<size_t>(y) + static_cast<size_t>(dims.y) * static_cast<size_t>(z))] != 0;
-    });
+    return make_volume(
+        "random voxels " + std::to_string(seed), dims, {-1, -1, -1}, [=](int x, int y, int z) {
+            return bits[static_cast<size_t>(x) +
+                        static_cast<size_t>(dims.x) *
+                            (static_cast<size_t>(y) +
+                             static_cast<size_t>(dims.y) * static_cast<size_t>(z))] != 0;
+        });
 }
 
 }  // namespace vkskel::skeleton::testing

@@ -127,6 +127,36 @@ TEST(Cli, TimeAndSpp) {
     EXPECT_DOUBLE_EQ(both.render.time.value_or(0), 10.0);
 }
 
+// The preview's options: frames, screenshot, scripted keys; each needs --preview.
+TEST(Cli, PreviewOptions) {
+    ParseResult r = render({"--preview", "--preview-frames", "12", "--screenshot", "shot.png",
+                            "--preview-keys", "0:n,3:size=96x64"});
+    ASSERT_EQ(r.kind, ParseResult::Kind::render) << r.message;
+    EXPECT_EQ(r.render.preview_frames, 12u);
+    EXPECT_EQ(r.render.screenshot, "shot.png");
+    EXPECT_EQ(r.render.preview_keys, "0:n,3:size=96x64");
+    EXPECT_FALSE(r.render.out_given);
+    EXPECT_TRUE(render({"--out", "x.exr"}).render.out_given);
+    ParseResult defaults = render({"--preview"});
+    EXPECT_EQ(defaults.render.preview_frames, 0u);
+    EXPECT_EQ(defaults.render.screenshot, "");
+    EXPECT_TRUE(render({"--preview", "--screenshot", "s.EXR"}).kind == ParseResult::Kind::render);
+}
+
+TEST(Cli, PreviewOptionRefusals) {
+    expect_refused(render({"--preview-frames", "3"}), "--preview-frames needs --preview");
+    expect_refused(render({"--screenshot", "s.png"}), "--screenshot needs --preview");
+    expect_refused(render({"--preview-keys", "0:n"}), "--preview-keys needs --preview");
+    expect_refused(render({"--preview", "--preview-frames", "0"}), "--preview-frames");
+    expect_refused(render({"--preview", "--preview-frames", "x"}), "--preview-frames");
+    expect_refused(render({"--preview", "--screenshot", "s.jpg"}), "--screenshot");
+    expect_refused(render({"--preview", "--screenshot", "/no/such/dir/s.png"}), "does not exist");
+    ParseResult help = parse({"--help"});
+    EXPECT_NE(help.message.find("--preview-frames"), std::string::npos);
+    EXPECT_NE(help.message.find("--screenshot"), std::string::npos);
+    EXPECT_EQ(help.message.find("--preview-keys"), std::string::npos) << "a test hook, not in --help";
+}
+
 // Boundary values that are allowed.
 TEST(Cli, LimitsAccepted) {
     for (auto args : {std::initializer_list<std::string>{"--width", "1", "--height", "1"},

@@ -1,0 +1,50 @@
+#pragma once
+// Skeleton guidance for the renderer: the skeleton of the scene's void, the lights it guides
+// toward (each emissive primitive, each positioned punctual light; the most powerful
+// GUIDE_MAX_LOBES of them), their importance points with visibility from the host BVH, and the
+// arrays the kernels read (node grid, importance points, parameters).
+#include <cstdint>
+#include <vector>
+
+#include "host/bvh.h"
+#include "host/scene.h"
+#include "host/stats.h"
+#include "shared/wavefront.h"
+
+namespace vkskel {
+
+struct GuideLight {
+    glm::vec3 position;  // where the skeleton sees it
+    double power;
+};
+
+struct GuideOptions {
+    int voxels = 128;
+    float c = 0.5f;           // probability of the skeleton lobe
+    float exponent = 2.0f;    // s of the power-cosine lobe
+    bool visibility = true;   // fall back to the BRDF where imp_n is not visible
+    Camera camera;            // its empty component is kept
+};
+
+struct Guide {
+    std::vector<int32_t> node_grid;       // per voxel, x fastest
+    std::vector<glm::vec4> importance;    // per (node, guided light)
+    std::vector<glm::vec3> node_positions;
+    std::vector<GuideLight> lights;       // the guided lights, most powerful first
+    glm::vec3 origin{0.0f};
+    float voxel_size = 1.0f;
+    glm::ivec3 dims{0};
+    SkeletonStats stats;
+    double seconds_voxelize = 0, seconds_skeleton = 0, seconds_importance = 0;
+};
+
+// The lights the skeleton guides toward, most powerful first (all of them).
+std::vector<GuideLight> guide_lights(const Scene& scene, float voxel_size);
+
+// Builds the skeleton and the importance points. Throws Error on bad input.
+Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& options);
+
+// Fills the guidance fields of the kernels' parameters.
+void set_guide_params(shared::RenderParams& params, const Guide& guide, const GuideOptions& options);
+
+}  // namespace vkskel
