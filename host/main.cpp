@@ -4,6 +4,7 @@
 
 #include "host/cli.h"
 #include "host/error.h"
+#include "host/preview.h"
 #include "host/render.h"
 #if __has_include("host/skeleton_command.h")
 #include "host/skeleton_command.h"
@@ -23,6 +24,7 @@ int run(const vkskel::ParseResult& parsed) {
         return 0;
     }
     vkskel::install_interrupt_handler();
+    if (parsed.render.preview) return vkskel::run_preview(parsed.render);
     return vkskel::run_render(parsed.render);
 }
 

@@ -149,3 +149,12 @@ std::vector<ScriptedInput> parse_preview_keys(const std::string& spec) {
 }
 
 }  // namespace vkskel
+
+namespace vkskel {
+
+void poll_events(double seconds) {
+    if (seconds > 0) glfwWaitEventsTimeout(seconds);
+    else glfwPollEvents();
+}
+
+}  // namespace vkskel

@@ -74,3 +74,11 @@ struct ScriptedInput {
 std::vector<ScriptedInput> parse_preview_keys(const std::string& spec);
 
 }  // namespace vkskel
+
+namespace vkskel {
+
+// Handles the window system's events (into the windows' Input): waits up to `seconds` for
+// one, or only polls when it is 0.
+void poll_events(double seconds);
+
+}  // namespace vkskel

@@ -106,6 +106,8 @@ RunStats base_stats(const Options& options, const Device& device, const RenderSe
 
 void install_interrupt_handler() { std::signal(SIGINT, on_interrupt); }
 
+bool interrupt_requested() { return g_interrupted; }
+
 void print_devices() {
     for (const auto& d : list_devices())
         std::cout << d.index << ": " << d.name << " (" << d.type << ", " << d.driver << ")\n";

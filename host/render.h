@@ -40,4 +40,7 @@ void print_devices();
 // Set by SIGINT: the render stops after the current sample and writes what it has.
 void install_interrupt_handler();
 
+// Whether SIGINT has come (the preview closes its window then).
+bool interrupt_requested();
+
 }  // namespace vkskel

@@ -31,7 +31,7 @@ MeanEstimate mean_of(const Image& image) {
 MeanEstimate render_mean(const TempDir& dir, const TestScene& scene, const std::string& options) {
     scene.write(dir.file("scene.gltf"));
     RunResult run = run_vkskel("--scene " + dir.file("scene.gltf") + " --out " + dir.file("out.exr") +
-                               " --sampling brdf --quiet " + options);
+                               " --quiet " + options);
     EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
     return mean_of(read_exr(dir.file("out.exr")));
 }
@@ -61,15 +61,25 @@ TestScene furnace(float rho, float le) {
     return scene;
 }
 
-TEST(Analytic, WhiteFurnaceWithNee) {
+// Every sampling strategy must give the exact answer.
+class Analytic : public ::testing::TestWithParam<std::string> {
+protected:
+    std::string sampling() const { return " --sampling " + GetParam(); }
+};
+
+INSTANTIATE_TEST_SUITE_P(Sampling, Analytic, ::testing::Values("brdf", "mis", "skeleton"));
+
+TEST_P(Analytic, WhiteFurnaceWithNee) {
     TempDir dir;
-    expect_agrees(render_mean(dir, furnace(0.6f, 1.0f), "--width 16 --height 16 --spp 64"), 1.0 / 0.4);
+    expect_agrees(render_mean(dir, furnace(0.6f, 1.0f), "--width 16 --height 16 --spp 64" + sampling()),
+                  1.0 / 0.4);
 }
 
-TEST(Analytic, WhiteFurnaceWithoutNee) {
+TEST_P(Analytic, WhiteFurnaceWithoutNee) {
     TempDir dir;
-    expect_agrees(render_mean(dir, furnace(0.6f, 1.0f), "--width 16 --height 16 --spp 64 --no-nee"),
-                  1.0 / 0.4);
+    expect_agrees(
+        render_mean(dir, furnace(0.6f, 1.0f), "--width 16 --height 16 --spp 64 --no-nee" + sampling()),
+        1.0 / 0.4);
 }
 
 // View factor from a point to a parallel a x b rectangle at height c with one corner above it.
@@ -102,20 +112,20 @@ TestScene plane_under_light(float rho, float le, float half, float h) {
     return scene;
 }
 
-TEST(Analytic, PlaneUnderParallelLight) {
+TEST_P(Analytic, PlaneUnderParallelLight) {
     const float rho = 0.5f, le = 4.0f, half = 0.5f, h = 1.0f;
     double expected = rho * le * 4.0 * corner_view_factor(half, half, h);
     TempDir dir;
     auto scene = plane_under_light(rho, le, half, h);
-    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 64"), expected);
+    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 64" + sampling()), expected);
 }
 
-TEST(Analytic, PlaneUnderParallelLightWithoutNee) {
+TEST_P(Analytic, PlaneUnderParallelLightWithoutNee) {
     const float rho = 0.5f, le = 4.0f, half = 0.5f, h = 1.0f;
     double expected = rho * le * 4.0 * corner_view_factor(half, half, h);
     TempDir dir;
     auto scene = plane_under_light(rho, le, half, h);
-    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 256 --no-nee"), expected);
+    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 256 --no-nee" + sampling()), expected);
 }
 
 }  // namespace

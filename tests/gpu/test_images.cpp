@@ -16,7 +16,7 @@ namespace vkskel::test {
 namespace {
 
 const std::vector<std::string> SCENES = {"cornell-box", "door", "corridor", "glossy"};
-const std::string RENDER = " --width 64 --sampling brdf --quiet";
+const std::string RENDER = " --width 64 --quiet";
 const int BLOCK = 8;
 // Per comparison; with a handful of comparisons the suite's false-alarm rate stays below 1e-4.
 const double ALPHA = 1e-5;
@@ -79,7 +79,7 @@ std::string test_spp(const std::string& scene) {
 
 TEST_P(SceneImage, MatchesReference) {
     TempDir dir;
-    std::string options = "--seed 7 --spp " + test_spp(GetParam());
+    std::string options = "--sampling brdf --seed 7 --spp " + test_spp(GetParam());
     Comparison c = compare(render(dir, scene_path(GetParam()), options), reference(GetParam()));
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
@@ -89,25 +89,56 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SceneImage, ::testing::ValuesIn(SCENES));
 TEST(ImageTest, EmissionScaledBy105Fails) {
     TempDir dir;
     std::string scaled = scaled_emission_copy(dir, "cornell-box", 1.05);
-    Comparison c = compare(render(dir, scaled, "--seed 7 --spp 64"), reference("cornell-box"));
+    Comparison c = compare(render(dir, scaled, "--sampling brdf --seed 7 --spp 64"), reference("cornell-box"));
     EXPECT_LT(c.p_value, ALPHA) << c.describe();
 }
 
 TEST(ImageTest, NeeOffAgreesWithReference) {
     TempDir dir;
-    Comparison c = compare(render(dir, scene_path("cornell-box"), "--seed 11 --no-nee --spp 256"),
+    Comparison c = compare(render(dir, scene_path("cornell-box"), "--sampling brdf --seed 11 --no-nee --spp 256"),
                            reference("cornell-box"), TestVariance::own);
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
 TEST(ImageTest, SameSeedSameImage) {
     TempDir dir;
-    Image a = render(dir, scene_path("glossy"), "--seed 3 --spp 4").image;
-    Image b = render(dir, scene_path("glossy"), "--seed 3 --spp 4").image;
-    Image c = render(dir, scene_path("glossy"), "--seed 4 --spp 4").image;
+    Image a = render(dir, scene_path("glossy"), "--sampling mis --seed 3 --spp 4").image;
+    Image b = render(dir, scene_path("glossy"), "--sampling mis --seed 3 --spp 4").image;
+    Image c = render(dir, scene_path("glossy"), "--sampling mis --seed 4 --spp 4").image;
     EXPECT_EQ(a.rgb, b.rgb);
     EXPECT_NE(a.rgb, c.rgb);
 }
+
+// Skeleton guidance changes the noise, never the expectation: --sampling mis on every scene,
+// and --sampling skeleton and NEE off where their noise is tame enough for a short render,
+// converge to the BRDF-sampled reference. (The skeleton alone leaves only 5% to the BRDF, so in
+// the indirectly lit scenes its rare BRDF-found paths are fireflies that a test of this length
+// cannot average out; the analytic tests cover it exactly.)
+struct Strategy {
+    std::string scene, options;
+};
+
+class GuidedImage : public ::testing::TestWithParam<Strategy> {};
+
+TEST_P(GuidedImage, AgreesWithBrdfReference) {
+    TempDir dir;
+    const Strategy& s = GetParam();
+    std::string options = s.options + " --seed 13 --spp " + test_spp(s.scene);
+    Comparison c = compare(render(dir, scene_path(s.scene), options), reference(s.scene), TestVariance::own);
+    EXPECT_GT(c.p_value, ALPHA) << s.scene << " " << s.options << ": " << c.describe();
+}
+
+std::vector<Strategy> strategies() {
+    std::vector<Strategy> all;
+    for (const auto& scene : SCENES) all.push_back({scene, "--sampling mis"});
+    all.push_back({"cornell-box", "--sampling skeleton"});
+    all.push_back({"glossy", "--sampling skeleton"});
+    all.push_back({"cornell-box", "--sampling mis --no-nee"});
+    all.push_back({"glossy", "--sampling mis --no-nee"});
+    return all;
+}
+
+INSTANTIATE_TEST_SUITE_P(Strategies, GuidedImage, ::testing::ValuesIn(strategies()));
 
 }  // namespace
 }  // namespace vkskel::test

@@ -28,13 +28,18 @@ BlockSum block_sum(const Image& image, int bx, int by, int block, int channel) {
     return sum;
 }
 
-// The test's variance per pixel: the reference's per-sample variance (estimated from many more
-// samples) scaled to the test's spp; the test's own where the reference saw none.
-Image with_reference_variance(const Image& test, uint32_t test_spp, const Image& ref, uint32_t ref_spp) {
+// The test's variance per pixel, from the reference's per-sample variance (estimated from many
+// more samples) scaled to the test's spp: that alone for the same estimator (the test's own
+// where the reference saw none); for another estimator the larger of that and its own.
+Image with_reference_variance(const Image& test, uint32_t test_spp, const Image& ref,
+                              uint32_t ref_spp, TestVariance source) {
     Image v = test;
     double scale = double(ref_spp) / double(std::max(test_spp, 1u));
-    for (size_t i = 0; i < v.variance.size(); ++i)
-        v.variance[i] = ref.variance[i] > 0 ? float(scale * ref.variance[i]) : test.variance[i];
+    for (size_t i = 0; i < v.variance.size(); ++i) {
+        double scaled = scale * ref.variance[i];
+        bool same = source == TestVariance::from_reference && scaled > 0;
+        v.variance[i] = float(same ? scaled : std::max(scaled, double(test.variance[i])));
+    }
     return v;
 }
 
@@ -59,9 +64,7 @@ Comparison compare_images(const Image& test_image, uint32_t test_spp, const Imag
         throw std::runtime_error("compare_images: sizes differ");
     if (test_image.variance.empty() || ref.variance.empty())
         throw std::runtime_error("compare_images: an image has no variance layer");
-    Image test = source == TestVariance::from_reference
-                     ? with_reference_variance(test_image, test_spp, ref, ref_spp)
-                     : test_image;
+    Image test = with_reference_variance(test_image, test_spp, ref, ref_spp, source);
     Comparison c;
     for (int by = 0; by < int(test.height) / block; ++by)
         for (int bx = 0; bx < int(test.width) / block; ++bx)

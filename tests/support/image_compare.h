@@ -24,7 +24,8 @@ struct Comparison {
 
 enum class TestVariance {
     from_reference,  // the test renders with the reference's estimator
-    own,             // another estimator (NEE off, other sampling): its own variance
+    own,             // another estimator (NEE off, other sampling): its own variance, or the
+                     // reference's scaled to the test's spp where that is larger
 };
 
 Comparison compare_images(const Image& test, uint32_t test_spp, const Image& reference,

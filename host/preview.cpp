@@ -1,0 +1,374 @@
+#include "host/preview.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "host/error.h"
+#include "host/output_png.h"
+#include "host/preview_camera.h"
+#include "host/preview_frame.h"
+#include "host/preview_refine.h"
+#include "host/preview_swapchain.h"
+#include "host/preview_text.h"
+#include "host/preview_window.h"
+#include "host/progress.h"
+#include "host/render.h"
+
+namespace vkskel {
+namespace {
+
+constexpr float kExposureStep = 0.5f;   // EV per + or - press
+constexpr double kStatusInterval = 0.5;  // seconds between Mrays/s and title updates
+constexpr double kMessageSeconds = 3.0;  // how long a key's message stays on screen
+constexpr double kIdleWait = 0.05;       // event wait once the image is done
+constexpr float kMaxFlyStep = 0.1f;      // seconds of flight per frame at most
+
+const std::vector<std::string> HELP = {
+    "drag: orbit", "wheel: dolly", "WASD QE: fly", "1 2 3: brdf skeleton mis", "N: NEE",
+    "+ -: exposure", "K: skeleton overlay", "P: screenshot", "R: reset view", "Esc: quit"};
+
+// The render's device state, opened with the extensions a window needs.
+RenderState open_for_window(const Options& options, const Glfw& glfw) {
+    try {
+        return open_render(options, glfw.instance_extensions(), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
+    } catch (const vk::ExtensionNotPresentError& e) {
+        throw Error(std::string("--preview: this Vulkan driver cannot show a window (") + e.what() + ")");
+    }
+}
+
+// The image the window shows: each pixel's sums over its own sample count, so that a pass in
+// progress leaves no seam; `spp` becomes the samples that every pixel has.
+Image shown_image(const Device& device, const Film& film, uint32_t& spp) {
+    size_t count = size_t(film.width()) * film.height();
+    auto pixels = film.buffer().download<shared::FilmPixel>(device, count);
+    Image image;
+    image.width = film.width();
+    image.height = film.height();
+    image.rgb.resize(3 * count);
+    image.albedo.resize(3 * count);
+    image.normal.resize(3 * count);
+    image.depth.resize(count);
+    float fewest = pixels.empty() ? 0.0f : pixels[0].radiance.w;
+    for (size_t i = 0; i < count; ++i) {
+        const shared::FilmPixel& p = pixels[i];
+        fewest = std::min(fewest, p.radiance.w);
+        float scale = p.radiance.w > 0 ? 1.0f / p.radiance.w : 0.0f;
+        for (int c = 0; c < 3; ++c) {
+            image.rgb[3 * i + c] = p.radiance[c] * scale;
+            image.albedo[3 * i + c] = p.albedo[c] * scale;
+            image.normal[3 * i + c] = p.normal[c] * scale;
+        }
+        image.depth[i] = p.albedo.w * scale;
+    }
+    spp = uint32_t(fewest);
+    return image;
+}
+
+// "+1.5" for an exposure.
+std::string signed_text(float value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%+.1f", value);
+    return text;
+}
+
+class Preview {
+public:
+    Preview(const Options& options, const Glfw& glfw);
+    int run();
+
+private:
+    bool finished() const;
+    void frame();
+    void play_script();
+    void handle_key(int key);
+    void move_camera(const Input& input);
+    void restart_view();
+    void resize(vk::Extent2D size);
+    void match_film();
+    void rebuild_wavefront(vk::Extent2D size);
+    void refine();
+    void update_status();
+    std::vector<uint32_t> text();
+    void set_sampling(const std::string& sampling);
+    void say(const std::string& message);
+    void screenshot();
+    void write(const std::string& path) const;
+    void finish();
+    Wavefront& wavefront() { return *m_state.wavefront; }
+    uint32_t pixels() const { return m_state.settings.width * m_state.settings.height; }
+
+    const Options& m_options;
+    std::vector<ScriptedInput> m_script;
+    size_t m_script_next = 0;
+    RenderState m_state;
+    Window m_window;
+    vk::raii::SurfaceKHR m_surface;
+    Swapchain m_swapchain;
+    FramePresenter m_presenter;
+    CameraController m_camera;
+    Refiner m_refiner;
+
+    bool m_nee;
+    std::string m_sampling;
+    float m_exposure;
+    bool m_close = false, m_recreate = false;
+    uint32_t m_frames = 0, m_shots = 0;
+    double m_last_frame;
+    // Status: rays per second over the last interval, and the last message of a key.
+    double m_status_time, m_mrays = 0;
+    uint64_t m_status_rays = 0;
+    std::string m_message;
+    double m_message_until = 0;
+    std::string m_text_key;
+    std::vector<uint32_t> m_text;
+};
+
+Preview::Preview(const Options& options, const Glfw& glfw)
+    : m_options(options),
+      m_script(parse_preview_keys(options.preview_keys)),
+      m_state(open_for_window(options, glfw)),
+      m_window(m_state.settings.width, m_state.settings.height,
+               "vkskel - " + std::filesystem::path(options.scene).filename().string()),
+      m_surface(m_window.create_surface(m_state.device->instance())),
+      m_swapchain(*m_state.device, m_surface, m_window.framebuffer_size()),
+      m_presenter(*m_state.device),
+      m_camera(m_state.settings.camera, m_state.scene.bounds),
+      m_refiner({pixels(), wavefront().pool_paths(), options.spp_given ? options.spp : kMaxSpp,
+                 options.time.value_or(0.0)},
+                monotonic_seconds),
+      m_nee(options.nee),
+      m_sampling(options.sampling),
+      m_exposure(options.exposure),
+      m_last_frame(monotonic_seconds()),
+      m_status_time(monotonic_seconds()) {
+    std::stable_sort(m_script.begin(), m_script.end(),
+                     [](const ScriptedInput& a, const ScriptedInput& b) { return a.frame < b.frame; });
+    // The window manager may have given another size than asked for: the film follows it.
+    match_film();
+}
+
+int Preview::run() {
+    while (!finished()) frame();
+    finish();
+    return interrupt_requested() ? 130 : 0;
+}
+
+bool Preview::finished() const {
+    if (m_options.preview_frames && m_frames >= m_options.preview_frames) return true;
+    return m_close || m_window.should_close() || interrupt_requested();
+}
+
+// One frame: input, a bounded piece of rendering, the tone-mapped film on screen.
+void Preview::frame() {
+    play_script();
+    poll_events(m_refiner.done() ? kIdleWait : 0.0);
+    Input input = m_window.take_input();
+    for (int key : input.pressed) handle_key(key);
+    if (finished()) return;
+    move_camera(input);
+    vk::Extent2D size = m_window.framebuffer_size();
+    if (size.width == 0 || size.height == 0) return poll_events(kIdleWait);  // minimized
+    vk::Extent2D extent = m_swapchain.extent();
+    if (m_recreate || size.width != extent.width || size.height != extent.height) resize(size);
+    refine();
+    update_status();
+    auto shown = m_presenter.show(m_swapchain, wavefront().film(), m_exposure, text());
+    if (shown != FramePresenter::Shown::recreate) ++m_frames;
+    m_recreate = shown != FramePresenter::Shown::frame;
+}
+
+// The --preview-keys events due by this frame.
+void Preview::play_script() {
+    for (; m_script_next < m_script.size() && m_script[m_script_next].frame <= m_frames; ++m_script_next) {
+        const ScriptedInput& input = m_script[m_script_next];
+        if (input.key) handle_key(input.key);
+        else m_window.set_size(input.width, input.height);
+    }
+}
+
+void Preview::handle_key(int key) {
+    switch (key) {
+        case GLFW_KEY_ESCAPE: m_close = true; break;
+        case GLFW_KEY_1: set_sampling("brdf"); break;
+        case GLFW_KEY_2: set_sampling("skeleton"); break;
+        case GLFW_KEY_3: set_sampling("mis"); break;
+        case GLFW_KEY_N:
+            m_nee = !m_nee;
+            say(m_nee ? "NEE on" : "NEE off");
+            break;
+        case GLFW_KEY_EQUAL:
+        case GLFW_KEY_KP_ADD: m_exposure += kExposureStep; break;
+        case GLFW_KEY_MINUS:
+        case GLFW_KEY_KP_SUBTRACT: m_exposure -= kExposureStep; break;
+        case GLFW_KEY_K: say("the skeleton overlay is not available yet (no skeleton guidance)"); break;
+        case GLFW_KEY_P: screenshot(); break;
+        case GLFW_KEY_R:
+            m_camera.reset();
+            restart_view();
+            break;
+        default: break;
+    }
+}
+
+// Left drag orbits, the wheel dollies, WASD and QE fly; any move starts accumulation over.
+void Preview::move_camera(const Input& input) {
+    double now = monotonic_seconds();
+    float seconds = std::min(float(now - m_last_frame), kMaxFlyStep);
+    m_last_frame = now;
+    glm::vec3 axes(0.0f);
+    auto axis = [&](int plus, int minus) { return float(m_window.key_down(plus)) - float(m_window.key_down(minus)); };
+    axes = {axis(GLFW_KEY_D, GLFW_KEY_A), axis(GLFW_KEY_E, GLFW_KEY_Q), axis(GLFW_KEY_W, GLFW_KEY_S)};
+    bool moved = false;
+    if (input.drag != glm::vec2(0.0f)) m_camera.orbit(input.drag), moved = true;
+    if (input.wheel != 0) m_camera.dolly(input.wheel), moved = true;
+    if (axes != glm::vec3(0.0f)) m_camera.fly(axes, seconds), moved = true;
+    if (moved) restart_view();
+}
+
+void Preview::restart_view() {
+    wavefront().set_view(m_camera.camera(), m_nee);
+    m_refiner.restart(pixels(), wavefront().pool_paths());
+}
+
+// A new swapchain for the window's size, and a film of the swapchain's size.
+void Preview::resize(vk::Extent2D size) {
+    m_presenter.wait();
+    m_swapchain.recreate(size);
+    match_film();
+    m_recreate = false;
+}
+
+void Preview::match_film() {
+    vk::Extent2D extent = m_swapchain.extent();
+    if (extent.width != m_state.settings.width || extent.height != m_state.settings.height)
+        (void)extent;
+}
+
+void Preview::rebuild_wavefront(vk::Extent2D size) {
+    RenderSettings& settings = m_state.settings;
+    settings.width = size.width;
+    settings.height = size.height;
+    settings.camera = m_camera.camera();
+    settings.nee = m_nee;
+    m_state.wavefront.reset();
+    m_state.wavefront = std::make_unique<Wavefront>(*m_state.device, m_state.buffers,
+                                                    m_state.light_count, settings);
+    m_refiner.restart(pixels(), wavefront().pool_paths());
+    m_status_rays = 0;
+}
+
+void Preview::refine() {
+    Wavefront& w = wavefront();
+    m_refiner.refine([&w](uint32_t sample, uint32_t first, uint32_t count) { w.render_pixels(sample + 1, first, count); });
+}
+
+// Mrays/s over the last interval, and the window's title.
+void Preview::update_status() {
+    double now = monotonic_seconds();
+    if (now - m_status_time < kStatusInterval) return;
+    RayCounts counts = wavefront().ray_counts();
+    uint64_t rays = counts.extension + counts.shadow;
+    m_mrays = rays >= m_status_rays ? double(rays - m_status_rays) / (now - m_status_time) * 1e-6 : 0.0;
+    m_status_rays = rays;
+    m_status_time = now;
+    char title[256];
+    std::snprintf(title, sizeof title, "vkskel - %s - %u spp - %.2f Mrays/s",
+                  std::filesystem::path(m_options.scene).filename().string().c_str(),
+                  m_refiner.complete_passes(), m_mrays);
+    m_window.set_title(title);
+}
+
+// The text band: the status, a key's message for a while, the help.
+std::vector<uint32_t> Preview::text() {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.2f Mrays/s", m_mrays);
+    std::vector<std::string> items = {std::to_string(m_refiner.complete_passes()) + " spp", rate,
+                                      m_sampling, m_nee ? "NEE on" : "NEE off",
+                                      "EV " + signed_text(m_exposure)};
+    if (monotonic_seconds() < m_message_until) items.push_back(m_message);
+    items.insert(items.end(), HELP.begin(), HELP.end());
+    std::string key;
+    for (const std::string& item : items) key += item + '\n';
+    key += std::to_string(m_state.settings.width) + "x" + std::to_string(m_state.settings.height);
+    // Laid out again only when something in it changed.
+    if (key != m_text_key) {
+        m_text = text_band(wrap_items(items, m_state.settings.width), m_state.settings.width,
+                           m_state.settings.height);
+        m_text_key = key;
+    }
+    return m_text;
+}
+
+// brdf and mis sample the same until the skeleton exists; skeleton is refused.
+void Preview::set_sampling(const std::string& sampling) {
+    if (sampling == "skeleton") {
+        say("skeleton sampling is not available yet; staying on " + m_sampling);
+        return;
+    }
+    if (sampling == m_sampling) return;
+    m_sampling = sampling;
+    say(sampling == "mis" ? "mis (skeleton guidance is not available yet: mis samples the BRDF alone)"
+                          : "brdf");
+    restart_view();
+}
+
+// One line on stderr, and on screen for a few seconds.
+void Preview::say(const std::string& message) {
+    std::cerr << "vkskel: " << message << "\n";
+    m_message = message;
+    m_message_until = monotonic_seconds() + kMessageSeconds;
+}
+
+// P: the image shown so far as EXR and PNG, beside --screenshot or as <scene>-preview-N.
+void Preview::screenshot() {
+    namespace fs = std::filesystem;
+    fs::path base = m_options.screenshot.empty()
+                        ? fs::path(fs::path(m_options.scene).stem().string() + "-preview")
+                        : fs::path(m_options.screenshot).replace_extension();
+    std::string stem = base.string() + "-" + std::to_string(++m_shots);
+    write(stem + ".exr");
+    write(stem + ".png");
+    say("saved " + stem + ".exr and " + stem + ".png");
+}
+
+void Preview::write(const std::string& path) const {
+    m_presenter.wait();
+    uint32_t spp = 0;
+    Image image = shown_image(*m_state.device, m_state.wavefront->film(), spp);
+    ImageMetadata meta{spp, m_options.seed, version_string(), m_options.scene, m_sampling};
+    write_image(path, image, meta, m_exposure);
+}
+
+// The window has closed: --screenshot and --out get the last frame shown.
+void Preview::finish() {
+    m_presenter.wait();
+    m_state.device->device().waitIdle();
+    if (!m_options.screenshot.empty()) write(m_options.screenshot);
+    if (m_options.out_given) write(m_options.out);
+    if (!m_options.quiet)
+        std::cerr << "vkskel: preview closed after " << m_frames << " frames at "
+                  << m_refiner.complete_passes() << " spp"
+                  << (m_options.out_given ? "; wrote " + m_options.out : std::string()) << "\n";
+    if (uint32_t messages = m_state.device->validation_messages())
+        throw Error(std::to_string(messages) + " Vulkan validation messages");
+}
+
+}  // namespace
+
+int run_preview(const Options& options) {
+    if (options.sampling == "skeleton")
+        throw Error("--sampling skeleton: skeleton guidance is not available yet; use brdf");
+    Glfw glfw;
+    Preview preview(options, glfw);
+    if (options.sampling == "mis" && !options.quiet)
+        std::cerr << "vkskel: note: skeleton guidance is not available yet; mis samples the BRDF alone\n";
+    return preview.run();
+}
+
+}  // namespace vkskel

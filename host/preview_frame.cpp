@@ -1,0 +1,127 @@
+#include "host/preview_frame.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/error.h"
+#include "shared/preview.h"
+
+namespace vkskel {
+namespace {
+
+const char* KERNEL = "preview_tonemap";
+
+// The layout change of a swapchain image around the copy.
+void transition(vk::CommandBuffer cmd, vk::Image image, vk::ImageLayout from, vk::ImageLayout to,
+                vk::AccessFlags src_access, vk::AccessFlags dst_access, vk::PipelineStageFlags src,
+                vk::PipelineStageFlags dst) {
+    vk::ImageMemoryBarrier barrier(src_access, dst_access, from, to, VK_QUEUE_FAMILY_IGNORED,
+                                   VK_QUEUE_FAMILY_IGNORED, image,
+                                   {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1});
+    cmd.pipelineBarrier(src, dst, {}, {}, {}, barrier);
+}
+
+}  // namespace
+
+FramePresenter::FramePresenter(const Device& device)
+    : m_device(device),
+      m_kernels(device, {KERNEL}, shared::PREVIEW_BINDING_COUNT, sizeof(shared::PreviewPush)) {
+    m_pool = vk::raii::CommandPool(
+        device.device(), {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
+    m_commands = vk::raii::CommandBuffers(device.device(), {*m_pool, vk::CommandBufferLevel::ePrimary, 1});
+    m_acquired = vk::raii::Semaphore(device.device(), vk::SemaphoreCreateInfo{});
+    m_done = vk::raii::Fence(device.device(), {vk::FenceCreateFlagBits::eSignaled});
+}
+
+FramePresenter::~FramePresenter() {
+    try {
+        wait();
+    } catch (...) {
+        // Destruction goes on; the device waits for idle before it goes.
+    }
+}
+
+void FramePresenter::wait() const {
+    if (m_device.device().waitForFences(*m_done, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
+        throw Error("vkWaitForFences failed");
+}
+
+// Points the kernel at the film and (re)sizes the pixel and text buffers for it.
+void FramePresenter::bind(const Film& film, size_t text_uints) {
+    vk::DeviceSize pixel_bytes = vk::DeviceSize(film.width()) * film.height() * sizeof(uint32_t);
+    vk::DeviceSize text_bytes = text_uints * sizeof(uint32_t);
+    bool resized = m_pixels.size() < pixel_bytes || m_text.size() < text_bytes;
+    if (!resized && m_bound_film == film.buffer().handle()) return;
+    if (m_pixels.size() < pixel_bytes) m_pixels = Buffer(m_device, pixel_bytes);
+    if (m_text.size() < text_bytes) m_text = Buffer(m_device, text_bytes);
+    m_kernels.bind_buffers({film.buffer().handle(), m_pixels.handle(), m_text.handle()});
+    m_bound_film = film.buffer().handle();
+}
+
+FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& film, float exposure_ev,
+                                           const std::vector<uint32_t>& text) {
+    wait();
+    std::optional<uint32_t> index = swapchain.acquire(*m_acquired);
+    if (!index) return Shown::recreate;
+    bind(film, text.size());
+    m_text.upload(m_device, text.data(), text.size() * sizeof(uint32_t));
+
+    vk::CommandBuffer cmd = *m_commands[0];
+    cmd.reset();
+    cmd.begin({vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    record(cmd, swapchain, *index, film, exposure_ev);
+    cmd.end();
+    // The copy waits for the image; the present waits for the copy.
+    vk::PipelineStageFlags wait_stage = vk::PipelineStageFlagBits::eTransfer;
+    vk::Semaphore acquired = *m_acquired, copied = swapchain.copied(*index);
+    m_device.device().resetFences(*m_done);
+    m_device.queue().submit(vk::SubmitInfo(acquired, wait_stage, cmd, copied), *m_done);
+    return swapchain.present(*index) ? Shown::frame : Shown::frame_then_recreate;
+}
+
+void FramePresenter::record(vk::CommandBuffer cmd, const Swapchain& swapchain, uint32_t index,
+                            const Film& film, float exposure_ev) const {
+    // The wavefront's film writes (earlier submissions) before the kernel reads them.
+    vk::MemoryBarrier film_ready(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferWrite,
+                                 vk::AccessFlagBits::eShaderRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer,
+                        vk::PipelineStageFlagBits::eComputeShader, {}, film_ready, {}, {});
+    shared::PreviewPush push{};
+    push.width = film.width();
+    push.height = film.height();
+    push.flags = swapchain.tone_flags();
+    push.exposure = std::exp2(exposure_ev);
+    cmd.bindPipeline(vk::PipelineBindPoint::eCompute, m_kernels.pipeline(KERNEL));
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(), {});
+    cmd.pushConstants<shared::PreviewPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+    uint32_t g = shared::PREVIEW_GROUP_SIZE;
+    cmd.dispatch((push.width + g - 1) / g, (push.height + g - 1) / g, 1);
+
+    // Kernel output -> copy source; the image from whatever it held to a copy destination.
+    vk::MemoryBarrier pixels_ready(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eTransferRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer,
+                        {}, pixels_ready, {}, {});
+    vk::Image image = swapchain.image(index);
+    transition(cmd, image, vk::ImageLayout::eUndefined, vk::ImageLayout::eTransferDstOptimal, {},
+               vk::AccessFlagBits::eTransferWrite, vk::PipelineStageFlagBits::eTransfer,
+               vk::PipelineStageFlagBits::eTransfer);
+    // The film's size follows the window's; where they differ for a frame, black around it.
+    vk::Extent2D extent = swapchain.extent();
+    vk::ImageSubresourceRange all{vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1};
+    if (extent.width != film.width() || extent.height != film.height()) {
+        cmd.clearColorImage(image, vk::ImageLayout::eTransferDstOptimal,
+                            vk::ClearColorValue(std::array<float, 4>{0, 0, 0, 1}), all);
+        transition(cmd, image, vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eTransferDstOptimal,
+                   vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eTransferWrite,
+                   vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eTransfer);
+    }
+    vk::BufferImageCopy copy(0, film.width(), film.height(), {vk::ImageAspectFlagBits::eColor, 0, 0, 1},
+                             {0, 0, 0},
+                             {std::min(extent.width, film.width()), std::min(extent.height, film.height()), 1});
+    cmd.copyBufferToImage(m_pixels.handle(), image, vk::ImageLayout::eTransferDstOptimal, copy);
+    transition(cmd, image, vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::ePresentSrcKHR,
+               vk::AccessFlagBits::eTransferWrite, {}, vk::PipelineStageFlagBits::eTransfer,
+               vk::PipelineStageFlagBits::eBottomOfPipe);
+}
+
+}  // namespace vkskel
