@@ -46,11 +46,15 @@ target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_
 vkskel_module(vkskel_render render.cpp)
 target_link_libraries(vkskel_render PUBLIC vkskel_vulkan vkskel_output vkskel_scene vkskel_bvh)
 
-# The windowed preview (--preview): GLFW window, swapchain, tone-map kernel, camera, text.
+# The preview's camera controller and progressive schedule (pure CPU, unit-tested).
+vkskel_module(vkskel_preview_view preview_camera.cpp preview_refine.cpp)
+
+# The windowed preview (--preview): GLFW window, swapchain, tone-map kernel, text.
 find_package(glfw3 REQUIRED)
-vkskel_module(vkskel_preview preview.cpp preview_camera.cpp preview_frame.cpp preview_refine.cpp
-              preview_swapchain.cpp preview_text.cpp preview_window.cpp)
-target_link_libraries(vkskel_preview PUBLIC vkskel_render vkskel_vulkan Vulkan::Vulkan PRIVATE glfw)
+vkskel_module(vkskel_preview preview.cpp preview_frame.cpp preview_swapchain.cpp preview_text.cpp
+              preview_window.cpp)
+target_link_libraries(vkskel_preview PUBLIC vkskel_preview_view vkskel_render vkskel_vulkan
+                                            Vulkan::Vulkan PRIVATE glfw)
 
 # Everything in host/ but main.cpp.
 add_library(vkskel_host INTERFACE)

@@ -9,7 +9,8 @@ namespace {
 
 const vk::BufferUsageFlags STORAGE_USAGE =
     vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eTransferSrc |
-    vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eIndirectBuffer;
+    vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eIndirectBuffer |
+    vk::BufferUsageFlagBits::eUniformTexelBuffer;
 
 // The first memory type allowed by `bits` that has all of `wanted`; UINT32_MAX if none.
 uint32_t find_memory_type(const Device& device, uint32_t bits, vk::MemoryPropertyFlags wanted) {
@@ -83,6 +84,16 @@ void Buffer::download(const Device& device, void* data, vk::DeviceSize bytes) co
         cmd.copyBuffer(*m_buffer, *staging.buffer, vk::BufferCopy(0, 0, bytes));
     });
     std::memcpy(data, staging.mapped, bytes);
+}
+
+vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer) {
+    vk::DeviceSize texels = buffer.size() / 16;
+    if (texels > device.limits().maxTexelBufferElements)
+        throw Error(device.info().name + ": " + std::to_string(texels) +
+                    " texels exceed maxTexelBufferElements (" +
+                    std::to_string(device.limits().maxTexelBufferElements) + "); the scene is too large");
+    return vk::raii::BufferView(device.device(),
+                                {{}, buffer.handle(), vk::Format::eR32G32B32A32Uint, 0, texels * 16});
 }
 
 }  // namespace vkskel

@@ -41,6 +41,10 @@ private:
     void* m_mapped = nullptr;  // non-null when the memory is host-visible
 };
 
+// A uniform texel buffer view of `buffer` as R32G32B32A32_UINT texels (what the BVH is read
+// through); throws Error past the device's maxTexelBufferElements.
+vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer);
+
 // A buffer holding `items` (or 16 zero bytes when empty: Vulkan has no empty buffers).
 template <typename T>
 Buffer make_buffer(const Device& device, const std::vector<T>& items) {

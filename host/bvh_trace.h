@@ -9,9 +9,13 @@
 
 namespace vkskel {
 
+// How the kernel reads the BVH: uniform texel buffers (what the wavefront uses) or storage
+// buffers (for comparison).
+enum class BvhBinding { texel, storage };
+
 class BvhTracer {
 public:
-    BvhTracer(const Device& device, const Bvh& bvh);
+    BvhTracer(const Device& device, const Bvh& bvh, BvhBinding binding = BvhBinding::texel);
 
     // The closest hit of every ray, in order (triangle INVALID_INDEX for a miss).
     std::vector<shared::BvhHit> trace(const std::vector<shared::BvhRay>& rays);
@@ -22,7 +26,9 @@ public:
 private:
     const Device& m_device;
     Kernels m_kernels;
+    BvhBinding m_binding;
     Buffer m_nodes, m_triangles;
+    vk::raii::BufferView m_node_texels{nullptr}, m_triangle_texels{nullptr};
     double m_last_seconds = 0;
 };
 

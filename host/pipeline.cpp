@@ -1,5 +1,6 @@
 #include "host/pipeline.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -52,23 +53,32 @@ void write_cache(const std::string& path, const std::vector<uint8_t>& data) {
 
 Kernels::Kernels(const Device& device, const std::vector<std::string>& kernels, uint32_t bindings,
                  uint32_t push_bytes)
-    : m_device(device), m_cache_path(cache_path(device)) {
+    : Kernels(device, kernels, std::vector<vk::DescriptorType>(bindings, vk::DescriptorType::eStorageBuffer),
+              push_bytes) {}
+
+Kernels::Kernels(const Device& device, const std::vector<std::string>& kernels,
+                 const std::vector<vk::DescriptorType>& bindings, uint32_t push_bytes)
+    : m_device(device), m_cache_path(cache_path(device)), m_types(bindings) {
     const auto& dev = device.device();
     // A corrupt or foreign cache is ignored by the driver (its header is checked).
     std::vector<char> cached = read_cache(m_cache_path);
     m_cache = vk::raii::PipelineCache(dev, {{}, cached.size(), cached.data()});
 
     std::vector<vk::DescriptorSetLayoutBinding> slots;
-    for (uint32_t i = 0; i < bindings; ++i)
-        slots.emplace_back(i, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute);
+    for (uint32_t i = 0; i < bindings.size(); ++i)
+        slots.emplace_back(i, bindings[i], 1, vk::ShaderStageFlagBits::eCompute);
     m_set_layout = vk::raii::DescriptorSetLayout(dev, {{}, slots});
     vk::PushConstantRange push(vk::ShaderStageFlagBits::eCompute, 0, push_bytes);
     vk::DescriptorSetLayout set_layout = *m_set_layout;
     m_layout = vk::raii::PipelineLayout(dev, {{}, set_layout, push});
 
-    vk::DescriptorPoolSize pool_size(vk::DescriptorType::eStorageBuffer, bindings);
+    std::vector<vk::DescriptorPoolSize> pool_sizes;
+    for (auto type : {vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eUniformTexelBuffer}) {
+        uint32_t n = uint32_t(std::count(bindings.begin(), bindings.end(), type));
+        if (n) pool_sizes.emplace_back(type, n);
+    }
     m_pool = vk::raii::DescriptorPool(
-        dev, {vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, pool_size});
+        dev, {vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, pool_sizes});
     m_set = std::move(vk::raii::DescriptorSets(dev, {*m_pool, set_layout})[0]);
 
     for (const auto& name : kernels) {
@@ -94,8 +104,15 @@ void Kernels::bind_buffers(const std::vector<vk::Buffer>& buffers) {
     for (auto buffer : buffers) infos.emplace_back(buffer, 0, VK_WHOLE_SIZE);
     std::vector<vk::WriteDescriptorSet> writes;
     for (uint32_t i = 0; i < infos.size(); ++i)
-        writes.emplace_back(*m_set, i, 0, 1, vk::DescriptorType::eStorageBuffer, nullptr, &infos[i]);
+        if (m_types.at(i) == vk::DescriptorType::eStorageBuffer)
+            writes.emplace_back(*m_set, i, 0, 1, vk::DescriptorType::eStorageBuffer, nullptr, &infos[i]);
     m_device.device().updateDescriptorSets(writes, {});
+}
+
+void Kernels::bind_texel_buffer(uint32_t binding, vk::BufferView view) {
+    vk::WriteDescriptorSet write(*m_set, binding, 0, 1, vk::DescriptorType::eUniformTexelBuffer,
+                                 nullptr, nullptr, &view);
+    m_device.device().updateDescriptorSets(write, {});
 }
 
 vk::Pipeline Kernels::pipeline(const std::string& name) const {

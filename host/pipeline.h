@@ -16,12 +16,17 @@ public:
     // `push_bytes` of push constants.
     Kernels(const Device& device, const std::vector<std::string>& kernels, uint32_t bindings,
             uint32_t push_bytes);
+    // The same with the descriptor type of each binding (storage or uniform texel buffers).
+    Kernels(const Device& device, const std::vector<std::string>& kernels,
+            const std::vector<vk::DescriptorType>& bindings, uint32_t push_bytes);
     ~Kernels();
     Kernels(const Kernels&) = delete;
     Kernels& operator=(const Kernels&) = delete;
 
-    // Points binding i of the set at buffers[i] (whole range).
+    // Points each storage-buffer binding i of the set at buffers[i] (whole range); texel-buffer
+    // bindings are skipped (their entry may be null) and set with bind_texel_buffer.
     void bind_buffers(const std::vector<vk::Buffer>& buffers);
+    void bind_texel_buffer(uint32_t binding, vk::BufferView view);
 
     vk::Pipeline pipeline(const std::string& name) const;
     vk::PipelineLayout layout() const { return *m_layout; }
@@ -35,6 +40,7 @@ private:
     vk::raii::PipelineLayout m_layout{nullptr};
     vk::raii::DescriptorPool m_pool{nullptr};
     vk::raii::DescriptorSet m_set{nullptr};
+    std::vector<vk::DescriptorType> m_types;
     std::map<std::string, vk::raii::Pipeline> m_pipelines;
 };
 

@@ -33,8 +33,10 @@ const std::vector<std::string> HELP = {
     "drag: orbit", "wheel: dolly", "WASD QE: fly", "1 2 3: brdf skeleton mis", "N: NEE",
     "+ -: exposure", "K: skeleton overlay", "P: screenshot", "R: reset view", "Esc: quit"};
 
-// The render's device state, opened with the extensions a window needs.
-RenderState open_for_window(const Options& options, const Glfw& glfw) {
+// The render's device state, opened with the extensions a window needs, and with the skeleton
+// built whatever --sampling says, so that the strategy keys can switch to it.
+RenderState open_for_window(Options options, const Glfw& glfw) {
+    if (options.sampling == "brdf") options.sampling = "mis";
     try {
         return open_render(options, glfw.instance_extensions(), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
     } catch (const vk::ExtensionNotPresentError& e) {
@@ -96,6 +98,7 @@ private:
     void update_status();
     std::vector<uint32_t> text();
     void set_sampling(const std::string& sampling);
+    void apply_sampling();
     void say(const std::string& message);
     void screenshot();
     void write(const std::string& path) const;
@@ -150,6 +153,7 @@ Preview::Preview(const Options& options, const Glfw& glfw)
     std::stable_sort(m_script.begin(), m_script.end(),
                      [](const ScriptedInput& a, const ScriptedInput& b) { return a.frame < b.frame; });
     // The window manager may have given another size than asked for: the film follows it.
+    if (m_sampling == "brdf") apply_sampling();
     match_film();
 }
 
@@ -201,12 +205,13 @@ void Preview::handle_key(int key) {
         case GLFW_KEY_N:
             m_nee = !m_nee;
             say(m_nee ? "NEE on" : "NEE off");
+            restart_view();
             break;
         case GLFW_KEY_EQUAL:
         case GLFW_KEY_KP_ADD: m_exposure += kExposureStep; break;
         case GLFW_KEY_MINUS:
         case GLFW_KEY_KP_SUBTRACT: m_exposure -= kExposureStep; break;
-        case GLFW_KEY_K: say("the skeleton overlay is not available yet (no skeleton guidance)"); break;
+        case GLFW_KEY_K: say("the skeleton overlay is not available yet"); break;
         case GLFW_KEY_P: screenshot(); break;
         case GLFW_KEY_R:
             m_camera.reset();
@@ -247,7 +252,7 @@ void Preview::resize(vk::Extent2D size) {
 void Preview::match_film() {
     vk::Extent2D extent = m_swapchain.extent();
     if (extent.width != m_state.settings.width || extent.height != m_state.settings.height)
-        (void)extent;
+        rebuild_wavefront(extent);
 }
 
 void Preview::rebuild_wavefront(vk::Extent2D size) {
@@ -265,7 +270,7 @@ void Preview::rebuild_wavefront(vk::Extent2D size) {
 
 void Preview::refine() {
     Wavefront& w = wavefront();
-    m_refiner.refine([&w](uint32_t sample, uint32_t first, uint32_t count) { w.render_pixels(sample + 1, first, count); });
+    m_refiner.refine([&w](uint32_t sample, uint32_t first, uint32_t count) { w.render_pixels(sample, first, count); });
 }
 
 // Mrays/s over the last interval, and the window's title.
@@ -305,17 +310,24 @@ std::vector<uint32_t> Preview::text() {
     return m_text;
 }
 
-// brdf and mis sample the same until the skeleton exists; skeleton is refused.
+// 1, 2, 3: brdf, skeleton, mis; accumulation starts over with the new estimator.
 void Preview::set_sampling(const std::string& sampling) {
-    if (sampling == "skeleton") {
-        say("skeleton sampling is not available yet; staying on " + m_sampling);
-        return;
-    }
     if (sampling == m_sampling) return;
+    if (sampling != "brdf" && !m_state.guide) return say("no skeleton for this scene; staying on brdf");
     m_sampling = sampling;
-    say(sampling == "mis" ? "mis (skeleton guidance is not available yet: mis samples the BRDF alone)"
-                          : "brdf");
-    restart_view();
+    say("sampling " + sampling);
+    apply_sampling();
+}
+
+// The wavefront again with the guidance of m_sampling (its parameters are set at creation).
+void Preview::apply_sampling() {
+    Options options = m_options;
+    options.sampling = m_sampling;
+    RenderSettings& settings = m_state.settings;
+    settings.guide_options = guide_options(options, settings.guide_options.camera);
+    settings.guide = m_sampling == "brdf" ? nullptr : m_state.guide.get();
+    m_presenter.wait();
+    rebuild_wavefront({settings.width, settings.height});
 }
 
 // One line on stderr, and on screen for a few seconds.
@@ -362,12 +374,9 @@ void Preview::finish() {
 }  // namespace
 
 int run_preview(const Options& options) {
-    if (options.sampling == "skeleton")
-        throw Error("--sampling skeleton: skeleton guidance is not available yet; use brdf");
+    check_display();
     Glfw glfw;
     Preview preview(options, glfw);
-    if (options.sampling == "mis" && !options.quiet)
-        std::cerr << "vkskel: note: skeleton guidance is not available yet; mis samples the BRDF alone\n";
     return preview.run();
 }
 

@@ -77,19 +77,6 @@ uint32_t render_samples(Wavefront& wavefront, const Options& options, const Rend
     return spp;
 }
 
-// The probability of the skeleton lobe that --sampling skeleton uses: nearly all, but the BRDF
-// keeps covering the directions the lobe cannot reach, so the estimate stays unbiased.
-const float SKELETON_ONLY_C = 0.95f;
-
-GuideOptions guide_options(const Options& options, const Camera& camera) {
-    GuideOptions g;
-    g.voxels = int(options.voxels);
-    g.c = options.sampling == "skeleton" ? SKELETON_ONLY_C : options.c_skel;
-    g.exponent = options.skeleton_strength;
-    g.camera = camera;
-    return g;
-}
-
 RunStats base_stats(const Options& options, const Device& device, const RenderSettings& settings) {
     RunStats stats;
     stats.version = version_string();
@@ -107,6 +94,19 @@ RunStats base_stats(const Options& options, const Device& device, const RenderSe
 void install_interrupt_handler() { std::signal(SIGINT, on_interrupt); }
 
 bool interrupt_requested() { return g_interrupted; }
+
+// The probability of the skeleton lobe that --sampling skeleton uses: nearly all, but the BRDF
+// keeps covering the directions the lobe cannot reach, so the estimate stays unbiased.
+const float SKELETON_ONLY_C = 0.95f;
+
+GuideOptions guide_options(const Options& options, const Camera& camera) {
+    GuideOptions g;
+    g.voxels = int(options.voxels);
+    g.c = options.sampling == "skeleton" ? SKELETON_ONLY_C : options.c_skel;
+    g.exponent = options.skeleton_strength;
+    g.camera = camera;
+    return g;
+}
 
 void print_devices() {
     for (const auto& d : list_devices())
@@ -169,7 +169,7 @@ int run_render(const Options& options) {
         RayCounts rays = wavefront.ray_counts();
         stats.rays = rays;
         stats.seconds = {state.seconds_load, state.seconds_bvh, {}, {}, {}, state.seconds_pipelines,
-                         seconds_render, since(start)};
+                         seconds_render, since(start), {}};
         stats.seconds.first_sample = first_sample_done - start;
         if (const Guide* guide = state.guide.get()) {
             stats.seconds.voxelize = guide->seconds_voxelize;

@@ -30,6 +30,9 @@ struct RenderState {
 RenderState open_render(const Options& options, const std::vector<std::string>& instance_extensions = {},
                         const std::vector<std::string>& device_extensions = {});
 
+// The skeleton guidance that --sampling and the guide options ask for, seen from `camera`.
+GuideOptions guide_options(const Options& options, const Camera& camera);
+
 // Renders as `options` say; returns the exit status (0, or 130 when interrupted). Throws
 // vkskel::Error (or vk::SystemError) for anything that stops the render.
 int run_render(const Options& options);

@@ -9,6 +9,7 @@ namespace vkskel {
 struct SceneBuffers {
     Buffer bvh_nodes, bvh_triangles, shading, materials, lights;
     Buffer node_grid, importance;  // skeleton guidance (placeholders without it)
+    vk::raii::BufferView bvh_node_texels{nullptr}, bvh_triangle_texels{nullptr};
 };
 
 // `guide` may be null (no skeleton guidance).

@@ -13,6 +13,14 @@ using shared::WavefrontPush;
 const std::vector<std::string> KERNELS = {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits",
                                           "wf_shade",  "wf_shadow",     "wf_film"};
 
+// Storage buffers but for the BVH, read through texel buffers (vector fetches on lavapipe).
+std::vector<vk::DescriptorType> binding_types() {
+    std::vector<vk::DescriptorType> types(shared::BINDING_COUNT, vk::DescriptorType::eStorageBuffer);
+    types[shared::BINDING_BVH_NODES] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_BVH_TRIANGLES] = vk::DescriptorType::eUniformTexelBuffer;
+    return types;
+}
+
 uint32_t groups_for(uint32_t items) {
     return (items + shared::WORKGROUP_SIZE - 1) / shared::WORKGROUP_SIZE;
 }
@@ -61,7 +69,7 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
       m_settings(settings),
       m_light_count(light_count),
       m_pool(pool_size(device, settings)),
-      m_kernels(device, KERNELS, shared::BINDING_COUNT, sizeof(WavefrontPush)),
+      m_kernels(device, KERNELS, binding_types(), sizeof(WavefrontPush)),
       m_params(device, sizeof(shared::RenderParams)),
       m_paths(device, uint64_t(m_pool) * sizeof(shared::PathState)),
       m_queues(device, sizeof(shared::Queues)),
@@ -79,6 +87,8 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
                             m_material_queue.handle(), m_shadow_queue.handle(),
                             m_film.buffer().handle(), scene.node_grid.handle(),
                             scene.importance.handle()});
+    m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_command_pool = vk::raii::CommandPool(
         device.device(), {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
     m_commands = vk::raii::CommandBuffers(device.device(),

@@ -1,6 +1,7 @@
 // Declarations every wavefront kernel shares: the descriptor set of shared/wavefront.h, the push
 // constants, queue pushes, and the reconstruction of a surface hit.
 
+#define BVH_TEXEL_BUFFERS
 #include "shared/bvh.h"
 #include "shared/direction.h"
 #include "shared/rng.h"
@@ -68,7 +69,7 @@ bool trace_occluded(vec3 origin, vec3 direction, float tmax) {
 }
 
 void triangle_positions(uint triangle, OUT(vec3) p0, OUT(vec3) p1, OUT(vec3) p2) {
-    BvhTriangle t = bvh_triangles[triangle];
+    BvhTriangle t = BVH_TRIANGLE(triangle);
     p0 = t.v0.xyz;
     p1 = t.v1.xyz;
     p2 = t.v2.xyz;

@@ -119,9 +119,9 @@ double embree_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, int
     return double(rays.size()) / best * 1e-6;
 }
 
-double vkskel_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays) {
+double vkskel_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, BvhBinding binding) {
     Device device({"auto", false});
-    BvhTracer tracer(device, bvh);
+    BvhTracer tracer(device, bvh, binding);
     double best = 1e30;
     for (int run = 0; run < 3; ++run) {
         tracer.trace(rays);
@@ -142,10 +142,13 @@ int run(int argc, char** argv) {
     auto rays = camera_rays(camera, width, height);
     auto bounces = bounce_rays(bvh, rays);
     rays.insert(rays.end(), bounces.begin(), bounces.end());
-    double ours = vkskel_mrays(bvh, rays), embree = embree_mrays(bvh, rays, threads);
+    double ours = vkskel_mrays(bvh, rays, BvhBinding::texel);
+    double storage = vkskel_mrays(bvh, rays, BvhBinding::storage);
+    double embree = embree_mrays(bvh, rays, threads);
     std::printf("{\"scene\": \"%s\", \"rays\": %zu, \"vkskel_mrays\": %.3f, \"embree_mrays\": %.3f, "
-                "\"ratio_vs_embree\": %.3f}\n",
-                std::filesystem::path(path).stem().c_str(), rays.size(), ours, embree, ours / embree);
+                "\"ratio_vs_embree\": %.3f, \"vkskel_storage_buffer_mrays\": %.3f}\n",
+                std::filesystem::path(path).stem().c_str(), rays.size(), ours, embree, ours / embree,
+                storage);
     return 0;
 }
 

@@ -61,10 +61,11 @@ shared::BvhHit brute_force(const Bvh& bvh, const shared::BvhRay& ray) {
     return hit;
 }
 
-void expect_gpu_matches_brute_force(const std::vector<glm::vec3>& positions, std::mt19937& rng) {
+void expect_gpu_matches_brute_force(const std::vector<glm::vec3>& positions, std::mt19937& rng,
+                                    BvhBinding binding = BvhBinding::texel) {
     Device device({"auto", true});
     Bvh bvh = build_bvh(positions);
-    BvhTracer tracer(device, bvh);
+    BvhTracer tracer(device, bvh, binding);
     auto rays = random_rays(rng, 20000);
     auto hits = tracer.trace(rays);
     int mismatches = 0;
@@ -83,6 +84,11 @@ void expect_gpu_matches_brute_force(const std::vector<glm::vec3>& positions, std
 TEST(BvhGpu, RandomSoupMatchesBruteForce) {
     std::mt19937 rng(1);
     expect_gpu_matches_brute_force(random_soup(rng, 3000), rng);
+}
+
+TEST(BvhGpu, RandomSoupThroughStorageBuffersMatchesBruteForce) {
+    std::mt19937 rng(3);
+    expect_gpu_matches_brute_force(random_soup(rng, 3000), rng, BvhBinding::storage);
 }
 
 TEST(BvhGpu, BoxRoomMatchesBruteForce) {

@@ -123,10 +123,11 @@ bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
-// A headless PNG of the Cornell box, 64 wide, with extra options.
+// A headless PNG of the Cornell box, 64 wide, with extra options (BRDF sampling unless they say).
 Png headless(const TempDir& dir, const std::string& name, const std::string& extra) {
+    std::string sampling = contains(extra, "--sampling") ? "" : " --sampling brdf";
     RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file(name) +
-                               " --width 64 --seed 7 --sampling brdf --quiet " + extra);
+                               " --width 64 --seed 7 --quiet" + sampling + " " + extra);
     EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
     return read_png(dir.file(name));
 }
@@ -138,9 +139,11 @@ protected:
         m_env.emplace("DISPLAY", m_xvfb.display());
     }
 
-    // `vkskel --preview` on the Cornell box, 64 wide, with extra options.
+    // `vkskel --preview` on the Cornell box, 64 wide, with extra options (BRDF sampling unless
+    // they say).
     RunResult preview(const std::string& extra) {
-        return run_vkskel("--scene " + cornell() + " --preview --width 64 --seed 7 --sampling brdf " + extra);
+        std::string sampling = contains(extra, "--sampling") ? "" : " --sampling brdf";
+        return run_vkskel("--scene " + cornell() + " --preview --width 64 --seed 7" + sampling + " " + extra);
     }
 
     Xvfb m_xvfb;
@@ -161,19 +164,40 @@ TEST_F(Preview, ScreenshotMatchesHeadlessRender) {
     EXPECT_GT(mean_abs_difference(shot, headless(dir, "head1.png", "--spp 1")), 2.0);
 }
 
-// N turns NEE off (the image is the --no-nee render's), + raises the exposure, 2 and K say
-// that the skeleton is not there yet and change nothing.
+// N turns NEE off (the image is the --no-nee render's), + raises the exposure, K says that
+// the overlay is not there yet and changes nothing.
 TEST_F(Preview, KeysSwitchNeeAndExposure) {
     TempDir dir;
-    RunResult run = preview("--spp 2 --preview-frames 10 --preview-keys 0:n,1:2,1:k,2:plus --screenshot " +
+    RunResult run = preview("--spp 2 --preview-frames 10 --preview-keys 0:n,1:k,2:plus --screenshot " +
                             dir.file("shot.png"));
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     EXPECT_TRUE(contains(run.stderr_text, "NEE off")) << run.stderr_text;
-    EXPECT_TRUE(contains(run.stderr_text, "skeleton sampling is not available yet")) << run.stderr_text;
     EXPECT_TRUE(contains(run.stderr_text, "skeleton overlay is not available yet")) << run.stderr_text;
     Png shot = read_png(dir.file("shot.png"));
     EXPECT_LE(mean_abs_difference(shot, headless(dir, "off.png", "--spp 2 --no-nee --exposure 0.5")), 0.5);
     EXPECT_GT(mean_abs_difference(shot, headless(dir, "on.png", "--spp 2 --exposure 0.5")), 2.0);
+}
+
+// 2 switches BRDF sampling to the skeleton's: the image is the --sampling skeleton render's.
+TEST_F(Preview, KeyTwoSwitchesToSkeletonSampling) {
+    TempDir dir;
+    RunResult run = preview("--spp 2 --preview-frames 10 --preview-keys 0:2 --screenshot " + dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    EXPECT_TRUE(contains(run.stderr_text, "sampling skeleton")) << run.stderr_text;
+    Png shot = read_png(dir.file("shot.png"));
+    EXPECT_LE(mean_abs_difference(shot, headless(dir, "skel.png", "--spp 2 --sampling skeleton")), 0.5);
+    EXPECT_GT(mean_abs_difference(shot, headless(dir, "brdf.png", "--spp 2")), 2.0);
+}
+
+// 1 switches mis (the default) to BRDF sampling alone.
+TEST_F(Preview, KeyOneSwitchesMisToBrdf) {
+    TempDir dir;
+    RunResult run = preview("--sampling mis --spp 2 --preview-frames 10 --preview-keys 0:1 --screenshot " +
+                            dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    Png shot = read_png(dir.file("shot.png"));
+    EXPECT_LE(mean_abs_difference(shot, headless(dir, "brdf.png", "--spp 2")), 0.5);
+    EXPECT_GT(mean_abs_difference(shot, headless(dir, "mis.png", "--spp 2 --sampling mis")), 2.0);
 }
 
 // A resize recreates the swapchain and the film at the new size, P saves EXR and PNG, Esc
