@@ -20,7 +20,12 @@ vkskel_module(vkskel_bvh bvh.cpp bvh_sah.cpp)
 
 # The `vkskel skeleton` subcommand: scene -> skeleton exports.
 vkskel_module(vkskel_skeleton_command skeleton_command.cpp)
-target_link_libraries(vkskel_skeleton_command PUBLIC vkskel_scene vkskel_skeleton vkskel_output)
+target_link_libraries(vkskel_skeleton_command PUBLIC vkskel_scene vkskel_skeleton vkskel_output
+                                                     vkskel_guide)
+
+# Skeleton guidance: the skeleton, the guided lights and their importance points (pure CPU).
+vkskel_module(vkskel_guide guide.cpp)
+target_link_libraries(vkskel_guide PUBLIC vkskel_bvh vkskel_skeleton)
 
 # The scene as the kernels read it (pure CPU).
 vkskel_module(vkskel_gpu_scene gpu_scene.cpp)
@@ -38,9 +43,9 @@ target_compile_definitions(vkskel_cli PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}
 
 # Vulkan: device, memory, pipelines, the wavefront renderer.
 vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp film.cpp
-              bvh_trace.cpp guide.cpp)
+              bvh_trace.cpp)
 target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh
-                                           vkskel_gpu_scene vkskel_skeleton)
+                                           vkskel_gpu_scene vkskel_guide)
 
 # A whole headless render: scene -> BVH -> device -> wavefront -> image and stats.
 vkskel_module(vkskel_render render.cpp)

@@ -97,6 +97,13 @@ std::vector<GuideLight> guide_lights(const Scene& scene, float voxel_size) {
     return lights;
 }
 
+skeleton::ImportancePoints guide_importance(const skeleton::SkeletonGraph& graph,
+                                            const std::vector<GuideLight>& lights, const Bvh& bvh) {
+    std::vector<glm::vec3> positions;
+    for (const auto& l : lights) positions.push_back(l.position);
+    return skeleton::compute_importance(graph, positions, bvh_visibility(bvh));
+}
+
 Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& options) {
     Guide guide;
     skeleton::Options so;
@@ -116,9 +123,7 @@ Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& option
     guide.seconds_voxelize = r.stats.seconds.voxelize;
     guide.seconds_skeleton = r.stats.seconds.skeleton;
     auto start = std::chrono::steady_clock::now();
-    std::vector<glm::vec3> positions;
-    for (const auto& l : guide.lights) positions.push_back(l.position);
-    skeleton::ImportancePoints points = skeleton::compute_importance(r.graph, positions, bvh_visibility(bvh));
+    skeleton::ImportancePoints points = guide_importance(r.graph, guide.lights, bvh);
     guide.seconds_importance = seconds_since(start);
     fill_gpu_arrays(r, points, guide);
     guide.stats = skeleton_stats(r);

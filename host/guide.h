@@ -10,6 +10,7 @@
 #include "host/scene.h"
 #include "host/stats.h"
 #include "shared/wavefront.h"
+#include "skeleton/importance.h"
 
 namespace vkskel {
 
@@ -40,6 +41,10 @@ struct Guide {
 
 // The lights the skeleton guides toward, most powerful first (all of them).
 std::vector<GuideLight> guide_lights(const Scene& scene, float voxel_size);
+
+// The importance points of every (node, light), visibility answered by the BVH.
+skeleton::ImportancePoints guide_importance(const skeleton::SkeletonGraph& graph,
+                                            const std::vector<GuideLight>& lights, const Bvh& bvh);
 
 // Builds the skeleton and the importance points. Throws Error on bad input.
 Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& options);

@@ -23,15 +23,16 @@
 namespace vkskel {
 namespace {
 
-constexpr float kExposureStep = 0.5f;   // EV per + or - press
+constexpr float kExposureStep = 0.5f;    // EV per + or - press
 constexpr double kStatusInterval = 0.5;  // seconds between Mrays/s and title updates
 constexpr double kMessageSeconds = 3.0;  // how long a key's message stays on screen
 constexpr double kIdleWait = 0.05;       // event wait once the image is done
 constexpr float kMaxFlyStep = 0.1f;      // seconds of flight per frame at most
 
 const std::vector<std::string> HELP = {
-    "drag: orbit", "wheel: dolly", "WASD QE: fly", "1 2 3: brdf skeleton mis", "N: NEE",
-    "+ -: exposure", "K: skeleton overlay", "P: screenshot", "R: reset view", "Esc: quit"};
+    "drag: orbit",   "wheel: dolly",  "WASD QE: fly",        "1 2 3: brdf skeleton mis",
+    "N: NEE",        "+ -: exposure", "K: skeleton overlay", "P: screenshot",
+    "R: reset view", "Esc: quit"};
 
 // The render's device state, opened with the extensions a window needs, and with the skeleton
 // built whatever --sampling says, so that the strategy keys can switch to it.
@@ -40,7 +41,8 @@ RenderState open_for_window(Options options, const Glfw& glfw) {
     try {
         return open_render(options, glfw.instance_extensions(), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
     } catch (const vk::ExtensionNotPresentError& e) {
-        throw Error(std::string("--preview: this Vulkan driver cannot show a window (") + e.what() + ")");
+        throw Error(std::string("--preview: this Vulkan driver cannot show a window (") + e.what() +
+                    ")");
     }
 }
 
@@ -150,8 +152,9 @@ Preview::Preview(const Options& options, const Glfw& glfw)
       m_exposure(options.exposure),
       m_last_frame(monotonic_seconds()),
       m_status_time(monotonic_seconds()) {
-    std::stable_sort(m_script.begin(), m_script.end(),
-                     [](const ScriptedInput& a, const ScriptedInput& b) { return a.frame < b.frame; });
+    std::stable_sort(
+        m_script.begin(), m_script.end(),
+        [](const ScriptedInput& a, const ScriptedInput& b) { return a.frame < b.frame; });
     // The window manager may have given another size than asked for: the film follows it.
     if (m_sampling == "brdf") apply_sampling();
     match_film();
@@ -189,35 +192,55 @@ void Preview::frame() {
 
 // The --preview-keys events due by this frame.
 void Preview::play_script() {
-    for (; m_script_next < m_script.size() && m_script[m_script_next].frame <= m_frames; ++m_script_next) {
+    for (; m_script_next < m_script.size() && m_script[m_script_next].frame <= m_frames;
+         ++m_script_next) {
         const ScriptedInput& input = m_script[m_script_next];
-        if (input.key) handle_key(input.key);
-        else m_window.set_size(input.width, input.height);
+        if (input.key)
+            handle_key(input.key);
+        else
+            m_window.set_size(input.width, input.height);
     }
 }
 
 void Preview::handle_key(int key) {
     switch (key) {
-        case GLFW_KEY_ESCAPE: m_close = true; break;
-        case GLFW_KEY_1: set_sampling("brdf"); break;
-        case GLFW_KEY_2: set_sampling("skeleton"); break;
-        case GLFW_KEY_3: set_sampling("mis"); break;
+        case GLFW_KEY_ESCAPE:
+            m_close = true;
+            break;
+        case GLFW_KEY_1:
+            set_sampling("brdf");
+            break;
+        case GLFW_KEY_2:
+            set_sampling("skeleton");
+            break;
+        case GLFW_KEY_3:
+            set_sampling("mis");
+            break;
         case GLFW_KEY_N:
             m_nee = !m_nee;
             say(m_nee ? "NEE on" : "NEE off");
             restart_view();
             break;
         case GLFW_KEY_EQUAL:
-        case GLFW_KEY_KP_ADD: m_exposure += kExposureStep; break;
+        case GLFW_KEY_KP_ADD:
+            m_exposure += kExposureStep;
+            break;
         case GLFW_KEY_MINUS:
-        case GLFW_KEY_KP_SUBTRACT: m_exposure -= kExposureStep; break;
-        case GLFW_KEY_K: say("the skeleton overlay is not available yet"); break;
-        case GLFW_KEY_P: screenshot(); break;
+        case GLFW_KEY_KP_SUBTRACT:
+            m_exposure -= kExposureStep;
+            break;
+        case GLFW_KEY_K:
+            say("the skeleton overlay is not available yet");
+            break;
+        case GLFW_KEY_P:
+            screenshot();
+            break;
         case GLFW_KEY_R:
             m_camera.reset();
             restart_view();
             break;
-        default: break;
+        default:
+            break;
     }
 }
 
@@ -227,8 +250,11 @@ void Preview::move_camera(const Input& input) {
     float seconds = std::min(float(now - m_last_frame), kMaxFlyStep);
     m_last_frame = now;
     glm::vec3 axes(0.0f);
-    auto axis = [&](int plus, int minus) { return float(m_window.key_down(plus)) - float(m_window.key_down(minus)); };
-    axes = {axis(GLFW_KEY_D, GLFW_KEY_A), axis(GLFW_KEY_E, GLFW_KEY_Q), axis(GLFW_KEY_W, GLFW_KEY_S)};
+    auto axis = [&](int plus, int minus) {
+        return float(m_window.key_down(plus)) - float(m_window.key_down(minus));
+    };
+    axes = {axis(GLFW_KEY_D, GLFW_KEY_A), axis(GLFW_KEY_E, GLFW_KEY_Q),
+            axis(GLFW_KEY_W, GLFW_KEY_S)};
     bool moved = false;
     if (input.drag != glm::vec2(0.0f)) m_camera.orbit(input.drag), moved = true;
     if (input.wheel != 0) m_camera.dolly(input.wheel), moved = true;
@@ -270,7 +296,9 @@ void Preview::rebuild_wavefront(vk::Extent2D size) {
 
 void Preview::refine() {
     Wavefront& w = wavefront();
-    m_refiner.refine([&w](uint32_t sample, uint32_t first, uint32_t count) { w.render_pixels(sample, first, count); });
+    m_refiner.refine([&w](uint32_t sample, uint32_t first, uint32_t count) {
+        w.render_pixels(sample, first, count);
+    });
 }
 
 // Mrays/s over the last interval, and the window's title.
@@ -279,7 +307,8 @@ void Preview::update_status() {
     if (now - m_status_time < kStatusInterval) return;
     RayCounts counts = wavefront().ray_counts();
     uint64_t rays = counts.extension + counts.shadow;
-    m_mrays = rays >= m_status_rays ? double(rays - m_status_rays) / (now - m_status_time) * 1e-6 : 0.0;
+    m_mrays =
+        rays >= m_status_rays ? double(rays - m_status_rays) / (now - m_status_time) * 1e-6 : 0.0;
     m_status_rays = rays;
     m_status_time = now;
     char title[256];
@@ -313,7 +342,8 @@ std::vector<uint32_t> Preview::text() {
 // 1, 2, 3: brdf, skeleton, mis; accumulation starts over with the new estimator.
 void Preview::set_sampling(const std::string& sampling) {
     if (sampling == m_sampling) return;
-    if (sampling != "brdf" && !m_state.guide) return say("no skeleton for this scene; staying on brdf");
+    if (sampling != "brdf" && !m_state.guide)
+        return say("no skeleton for this scene; staying on brdf");
     m_sampling = sampling;
     say("sampling " + sampling);
     apply_sampling();

@@ -7,9 +7,9 @@ namespace vkskel {
 namespace {
 
 constexpr float kRadiansPerPixel = 0.005f;
-constexpr float kMaxPitch = 1.55f;       // just short of straight up or down
-constexpr float kDollyPerStep = 0.85f;   // distance factor per wheel step
-constexpr float kFlySpeed = 0.5f;        // scene diagonals per second
+constexpr float kMaxPitch = 1.55f;      // just short of straight up or down
+constexpr float kDollyPerStep = 0.85f;  // distance factor per wheel step
+constexpr float kFlySpeed = 0.5f;       // scene diagonals per second
 
 const glm::vec3 kWorldUp{0.0f, 1.0f, 0.0f};
 
@@ -24,7 +24,9 @@ CameraController::CameraController(const Camera& start, const Bounds& bounds)
     : m_start(start), m_camera(start) {
     m_scale = bounds.empty() ? 1.0f : std::max(glm::length(bounds.extent()), 1e-6f);
     // Orbit about the point of the camera's axis nearest the scene's centre (in front of it).
-    float along = bounds.empty() ? 0.0f : glm::dot(bounds.center() - start.position, glm::normalize(start.forward));
+    float along = bounds.empty()
+                      ? 0.0f
+                      : glm::dot(bounds.center() - start.position, glm::normalize(start.forward));
     m_start_distance = along > 0.05f * m_scale ? along : 0.5f * m_scale;
     reset();
 }

@@ -27,8 +27,10 @@ FramePresenter::FramePresenter(const Device& device)
     : m_device(device),
       m_kernels(device, {KERNEL}, shared::PREVIEW_BINDING_COUNT, sizeof(shared::PreviewPush)) {
     m_pool = vk::raii::CommandPool(
-        device.device(), {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
-    m_commands = vk::raii::CommandBuffers(device.device(), {*m_pool, vk::CommandBufferLevel::ePrimary, 1});
+        device.device(),
+        {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
+    m_commands =
+        vk::raii::CommandBuffers(device.device(), {*m_pool, vk::CommandBufferLevel::ePrimary, 1});
     m_acquired = vk::raii::Semaphore(device.device(), vk::SemaphoreCreateInfo{});
     m_done = vk::raii::Fence(device.device(), {vk::FenceCreateFlagBits::eSignaled});
 }
@@ -58,8 +60,8 @@ void FramePresenter::bind(const Film& film, size_t text_uints) {
     m_bound_film = film.buffer().handle();
 }
 
-FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& film, float exposure_ev,
-                                           const std::vector<uint32_t>& text) {
+FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& film,
+                                           float exposure_ev, const std::vector<uint32_t>& text) {
     wait();
     std::optional<uint32_t> index = swapchain.acquire(*m_acquired);
     if (!index) return Shown::recreate;
@@ -82,25 +84,30 @@ FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& fil
 void FramePresenter::record(vk::CommandBuffer cmd, const Swapchain& swapchain, uint32_t index,
                             const Film& film, float exposure_ev) const {
     // The wavefront's film writes (earlier submissions) before the kernel reads them.
-    vk::MemoryBarrier film_ready(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferWrite,
-                                 vk::AccessFlagBits::eShaderRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer,
-                        vk::PipelineStageFlagBits::eComputeShader, {}, film_ready, {}, {});
+    vk::MemoryBarrier film_ready(
+        vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferWrite,
+        vk::AccessFlagBits::eShaderRead);
+    cmd.pipelineBarrier(
+        vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer,
+        vk::PipelineStageFlagBits::eComputeShader, {}, film_ready, {}, {});
     shared::PreviewPush push{};
     push.width = film.width();
     push.height = film.height();
     push.flags = swapchain.tone_flags();
     push.exposure = std::exp2(exposure_ev);
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, m_kernels.pipeline(KERNEL));
-    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(), {});
-    cmd.pushConstants<shared::PreviewPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(),
+                           {});
+    cmd.pushConstants<shared::PreviewPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0,
+                                           push);
     uint32_t g = shared::PREVIEW_GROUP_SIZE;
     cmd.dispatch((push.width + g - 1) / g, (push.height + g - 1) / g, 1);
 
     // Kernel output -> copy source; the image from whatever it held to a copy destination.
-    vk::MemoryBarrier pixels_ready(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eTransferRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer,
-                        {}, pixels_ready, {}, {});
+    vk::MemoryBarrier pixels_ready(vk::AccessFlagBits::eShaderWrite,
+                                   vk::AccessFlagBits::eTransferRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader,
+                        vk::PipelineStageFlagBits::eTransfer, {}, pixels_ready, {}, {});
     vk::Image image = swapchain.image(index);
     transition(cmd, image, vk::ImageLayout::eUndefined, vk::ImageLayout::eTransferDstOptimal, {},
                vk::AccessFlagBits::eTransferWrite, vk::PipelineStageFlagBits::eTransfer,
@@ -111,13 +118,14 @@ void FramePresenter::record(vk::CommandBuffer cmd, const Swapchain& swapchain, u
     if (extent.width != film.width() || extent.height != film.height()) {
         cmd.clearColorImage(image, vk::ImageLayout::eTransferDstOptimal,
                             vk::ClearColorValue(std::array<float, 4>{0, 0, 0, 1}), all);
-        transition(cmd, image, vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eTransferDstOptimal,
-                   vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eTransferWrite,
-                   vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eTransfer);
+        transition(cmd, image, vk::ImageLayout::eTransferDstOptimal,
+                   vk::ImageLayout::eTransferDstOptimal, vk::AccessFlagBits::eTransferWrite,
+                   vk::AccessFlagBits::eTransferWrite, vk::PipelineStageFlagBits::eTransfer,
+                   vk::PipelineStageFlagBits::eTransfer);
     }
-    vk::BufferImageCopy copy(0, film.width(), film.height(), {vk::ImageAspectFlagBits::eColor, 0, 0, 1},
-                             {0, 0, 0},
-                             {std::min(extent.width, film.width()), std::min(extent.height, film.height()), 1});
+    vk::BufferImageCopy copy(
+        0, film.width(), film.height(), {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, {0, 0, 0},
+        {std::min(extent.width, film.width()), std::min(extent.height, film.height()), 1});
     cmd.copyBufferToImage(m_pixels.handle(), image, vk::ImageLayout::eTransferDstOptimal, copy);
     transition(cmd, image, vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::ePresentSrcKHR,
                vk::AccessFlagBits::eTransferWrite, {}, vk::PipelineStageFlagBits::eTransfer,

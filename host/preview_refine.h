@@ -9,11 +9,11 @@
 namespace vkskel {
 
 struct RefineSettings {
-    uint32_t pixels = 0;           // width x height
-    uint32_t max_piece = 0;        // the most pixels one call may take (Wavefront::pool_paths)
-    uint32_t target_spp = 0;       // stop after this many passes
-    double time_limit = 0;         // > 0: also stop after this many seconds of one view
-    double frame_budget = 0.066;   // seconds of rendering per frame
+    uint32_t pixels = 0;          // width x height
+    uint32_t max_piece = 0;       // the most pixels one call may take (Wavefront::pool_paths)
+    uint32_t target_spp = 0;      // stop after this many passes
+    double time_limit = 0;        // > 0: also stop after this many seconds of one view
+    double frame_budget = 0.066;  // seconds of rendering per frame
 };
 
 class Refiner {

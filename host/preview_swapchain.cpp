@@ -28,8 +28,10 @@ vk::Extent2D pick_extent(const vk::SurfaceCapabilitiesKHR& caps, vk::Extent2D wa
 }
 
 vk::CompositeAlphaFlagBitsKHR pick_alpha(vk::CompositeAlphaFlagsKHR supported) {
-    for (auto alpha : {vk::CompositeAlphaFlagBitsKHR::eOpaque, vk::CompositeAlphaFlagBitsKHR::eInherit,
-                       vk::CompositeAlphaFlagBitsKHR::ePreMultiplied, vk::CompositeAlphaFlagBitsKHR::ePostMultiplied})
+    for (auto alpha :
+         {vk::CompositeAlphaFlagBitsKHR::eOpaque, vk::CompositeAlphaFlagBitsKHR::eInherit,
+          vk::CompositeAlphaFlagBitsKHR::ePreMultiplied,
+          vk::CompositeAlphaFlagBitsKHR::ePostMultiplied})
         if (supported & alpha) return alpha;
     return vk::CompositeAlphaFlagBitsKHR::eOpaque;
 }
@@ -80,21 +82,23 @@ void Swapchain::recreate(vk::Extent2D wanted) {
     vk::SwapchainCreateInfoKHR info({}, *m_surface, count, m_format.format, m_format.colorSpace,
                                     m_extent, 1, vk::ImageUsageFlagBits::eTransferDst,
                                     vk::SharingMode::eExclusive, {}, caps.currentTransform,
-                                    pick_alpha(caps.supportedCompositeAlpha), m_present_mode, VK_TRUE,
-                                    *m_swapchain);
+                                    pick_alpha(caps.supportedCompositeAlpha), m_present_mode,
+                                    VK_TRUE, *m_swapchain);
     // Everything that used the old swapchain has finished before it goes.
     m_device.device().waitIdle();
     vk::raii::SwapchainKHR next(m_device.device(), info);
     m_copied.clear();
     m_swapchain = std::move(next);
     m_images = m_swapchain.getImages();
-    for (size_t i = 0; i < m_images.size(); ++i) m_copied.emplace_back(m_device.device(), vk::SemaphoreCreateInfo{});
+    for (size_t i = 0; i < m_images.size(); ++i)
+        m_copied.emplace_back(m_device.device(), vk::SemaphoreCreateInfo{});
 }
 
 std::optional<uint32_t> Swapchain::acquire(vk::Semaphore acquired) {
     try {
         auto [result, index] = m_swapchain.acquireNextImage(UINT64_MAX, acquired);
-        if (result != vk::Result::eSuccess && result != vk::Result::eSuboptimalKHR) return std::nullopt;
+        if (result != vk::Result::eSuccess && result != vk::Result::eSuboptimalKHR)
+            return std::nullopt;
         return index;
     } catch (const vk::OutOfDateKHRError&) {
         return std::nullopt;

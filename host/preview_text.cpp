@@ -21,12 +21,15 @@ uint32_t band_rows(size_t lines, uint32_t height) {
     return std::min<uint32_t>(height, uint32_t(lines) * kLineHeight + kMargin);
 }
 
-uint32_t text_width(std::string text) { return uint32_t(stb_easy_font_width(text.data())); }
+uint32_t text_width(std::string text) {
+    return uint32_t(stb_easy_font_width(text.data()));
+}
 
 // Sets the ink of every pixel the quads of `text` at (x, y) cover, clipped to the band.
 void draw_line(std::string text, float x, float y, uint32_t width, uint32_t rows, uint32_t* ink) {
     std::vector<char> vertices(256 * (text.size() + 1));
-    int quads = stb_easy_font_print(x, y, text.data(), nullptr, vertices.data(), int(vertices.size()));
+    int quads =
+        stb_easy_font_print(x, y, text.data(), nullptr, vertices.data(), int(vertices.size()));
     const float* v = reinterpret_cast<const float*>(vertices.data());
     for (int q = 0; q < quads; ++q) {
         // Four vertices of 16 bytes (x, y, z, colour); corners 0 and 2 are opposite.
@@ -46,8 +49,10 @@ std::vector<std::string> wrap_items(const std::vector<std::string>& items, uint3
     std::vector<std::string> lines;
     for (const std::string& item : items) {
         std::string joined = lines.empty() ? item : lines.back() + kGap + item;
-        if (!lines.empty() && text_width(joined) + 2 * kMargin <= width) lines.back() = joined;
-        else lines.push_back(item);
+        if (!lines.empty() && text_width(joined) + 2 * kMargin <= width)
+            lines.back() = joined;
+        else
+            lines.push_back(item);
     }
     if (lines.size() > kMaxTextLines) lines.resize(kMaxTextLines);
     return lines;

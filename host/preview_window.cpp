@@ -24,7 +24,9 @@ std::string glfw_error() {
     return description ? description : "unknown GLFW error";
 }
 
-Window& owner(GLFWwindow* window) { return *static_cast<Window*>(glfwGetWindowUserPointer(window)); }
+Window& owner(GLFWwindow* window) {
+    return *static_cast<Window*>(glfwGetWindowUserPointer(window));
+}
 
 // A key name of --preview-keys as a GLFW key code; 0 when unknown.
 int key_code(const std::string& name) {
@@ -52,8 +54,9 @@ bool parse_size(const std::string& text, ScriptedInput& input) {
 
 void check_display() {
     if (!has_env("DISPLAY") && !has_env("WAYLAND_DISPLAY"))
-        throw Error("--preview needs a display, but neither DISPLAY nor WAYLAND_DISPLAY is set "
-                    "(render to a file with --out instead)");
+        throw Error(
+            "--preview needs a display, but neither DISPLAY nor WAYLAND_DISPLAY is set "
+            "(render to a file with --out instead)");
 }
 
 Glfw::Glfw() {
@@ -64,12 +67,15 @@ Glfw::Glfw() {
     }
 }
 
-Glfw::~Glfw() { glfwTerminate(); }
+Glfw::~Glfw() {
+    glfwTerminate();
+}
 
 std::vector<std::string> Glfw::instance_extensions() const {
     uint32_t count = 0;
     const char** names = glfwGetRequiredInstanceExtensions(&count);
-    if (!names) throw Error("--preview: Vulkan cannot present to this display (" + glfw_error() + ")");
+    if (!names)
+        throw Error("--preview: Vulkan cannot present to this display (" + glfw_error() + ")");
     return {names, names + count};
 }
 
@@ -84,7 +90,9 @@ Window::Window(uint32_t width, uint32_t height, const std::string& title) {
     glfwGetCursorPos(m_window, &m_cursor.x, &m_cursor.y);
 }
 
-Window::~Window() { glfwDestroyWindow(m_window); }
+Window::~Window() {
+    glfwDestroyWindow(m_window);
+}
 
 vk::raii::SurfaceKHR Window::create_surface(const vk::raii::Instance& instance) const {
     VkSurfaceKHR surface = VK_NULL_HANDLE;
@@ -101,11 +109,17 @@ vk::Extent2D Window::framebuffer_size() const {
     return {uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0))};
 }
 
-bool Window::should_close() const { return glfwWindowShouldClose(m_window); }
+bool Window::should_close() const {
+    return glfwWindowShouldClose(m_window);
+}
 
-bool Window::key_down(int key) const { return glfwGetKey(m_window, key) == GLFW_PRESS; }
+bool Window::key_down(int key) const {
+    return glfwGetKey(m_window, key) == GLFW_PRESS;
+}
 
-void Window::set_title(const std::string& title) { glfwSetWindowTitle(m_window, title.c_str()); }
+void Window::set_title(const std::string& title) {
+    glfwSetWindowTitle(m_window, title.c_str());
+}
 
 void Window::set_size(uint32_t width, uint32_t height) {
     glfwSetWindowSize(m_window, int(width), int(height));
@@ -129,7 +143,9 @@ void Window::on_cursor(GLFWwindow* window, double x, double y) {
     self.m_cursor = cursor;
 }
 
-void Window::on_scroll(GLFWwindow* window, double, double y) { owner(window).m_input.wheel += float(y); }
+void Window::on_scroll(GLFWwindow* window, double, double y) {
+    owner(window).m_input.wheel += float(y);
+}
 
 std::vector<ScriptedInput> parse_preview_keys(const std::string& spec) {
     std::vector<ScriptedInput> script;
@@ -137,12 +153,15 @@ std::vector<ScriptedInput> parse_preview_keys(const std::string& spec) {
     for (std::string item; std::getline(items, item, ',');) {
         ScriptedInput input;
         size_t colon = item.find(':');
-        std::string frame = item.substr(0, colon), key = colon == std::string::npos ? "" : item.substr(colon + 1);
-        bool frame_ok = !frame.empty() && frame.size() < 9 && frame.find_first_not_of("0123456789") == std::string::npos;
+        std::string frame = item.substr(0, colon),
+                    key = colon == std::string::npos ? "" : item.substr(colon + 1);
+        bool frame_ok = !frame.empty() && frame.size() < 9 &&
+                        frame.find_first_not_of("0123456789") == std::string::npos;
         if (frame_ok) input.frame = uint32_t(std::stoul(frame));
         input.key = key_code(key);
         if (!frame_ok || (input.key == 0 && !parse_size(key, input)))
-            throw Error("--preview-keys: '" + item + "' is not FRAME:KEY (KEY a letter, a digit, plus, minus, esc or size=WxH)");
+            throw Error("--preview-keys: '" + item +
+                        "' is not FRAME:KEY (KEY a letter, a digit, plus, minus, esc or size=WxH)");
         script.push_back(input);
     }
     return script;
@@ -153,8 +172,10 @@ std::vector<ScriptedInput> parse_preview_keys(const std::string& spec) {
 namespace vkskel {
 
 void poll_events(double seconds) {
-    if (seconds > 0) glfwWaitEventsTimeout(seconds);
-    else glfwPollEvents();
+    if (seconds > 0)
+        glfwWaitEventsTimeout(seconds);
+    else
+        glfwPollEvents();
 }
 
 }  // namespace vkskel

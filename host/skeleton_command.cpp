@@ -8,6 +8,7 @@
 
 #include "host/atomic_file.h"
 #include "host/error.h"
+#include "host/guide.h"
 #include "host/scene_gltf.h"
 #include "host/stats.h"
 #include "skeleton/export.h"
@@ -121,8 +122,13 @@ int run_skeleton_command(const SkeletonCommandOptions& options) {
         rethrow(e, scene);
     }
     // The exports asked for.
-    if (!options.out_ply.empty())
-        write_text_atomically(options.out_ply, skeleton::ply_text(result.graph));
+    // The PLY carries each light's importance point per node, so one can see what guides where.
+    if (!options.out_ply.empty()) {
+        const Bvh bvh = build_bvh(scene.positions);
+        const skeleton::ImportancePoints importance =
+            guide_importance(result.graph, guide_lights(scene, result.grid.voxel_size), bvh);
+        write_text_atomically(options.out_ply, skeleton::ply_text(result.graph, &importance));
+    }
     if (!options.void_raw.empty()) write_bytes(options.void_raw, result.void_mask);
     if (!options.complex_raw.empty())
         write_bytes(options.complex_raw, result.complex.presence_raw());

@@ -1,5 +1,7 @@
 #include "skeleton/export.h"
 
+#include "skeleton/importance.h"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -33,16 +35,30 @@ std::string json_betti(const Betti& b) {
 
 }  // namespace
 
-std::string ply_text(const SkeletonGraph& graph) {
+std::string ply_text(const SkeletonGraph& graph, const ImportancePoints* importance) {
     std::ostringstream out;
     out.precision(9);
+    uint32_t lights = importance ? importance->light_count : 0;
     out << "ply\nformat ascii 1.0\ncomment vkskel curvilinear skeleton\n"
         << "element vertex " << graph.nodes.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\n"
-        << "element edge " << graph.edges.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\n";
+    for (uint32_t l = 0; l < lights; ++l) {
+        std::string suffix = l ? std::to_string(l) : "";
+        for (const char* axis : {"ix", "iy", "iz"}) out << "property float " << axis << suffix << '\n';
+    }
+    out << "element edge " << graph.edges.size()
         << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-    for (const SkeletonNode& n : graph.nodes)
-        out << n.position.x << ' ' << n.position.y << ' ' << n.position.z << '\n';
+    for (size_t n = 0; n < graph.nodes.size(); ++n) {
+        glm::vec3 p = graph.nodes[n].position;
+        out << p.x << ' ' << p.y << ' ' << p.z;
+        for (uint32_t l = 0; l < lights; ++l) {
+            size_t i = n * lights + l;
+            glm::vec3 q = importance->points[i];
+            if (importance->valid[i]) out << ' ' << q.x << ' ' << q.y << ' ' << q.z;
+            else out << " nan nan nan";
+        }
+        out << '\n';
+    }
     for (const auto& e : graph.edges) out << e[0] << ' ' << e[1] << '\n';
     return out.str();
 }

@@ -13,7 +13,12 @@ namespace vkskel::skeleton {
 
 struct Result;
 
-std::string ply_text(const SkeletonGraph& graph);
+struct ImportancePoints;
+
+// The graph as PLY: vertices x y z (world space) and edges vertex1 vertex2; with importance
+// points, each vertex also carries, per light l, its importance point as properties ix iy iz
+// (light 0) and ix<l> iy<l> iz<l> (light l > 0); nan where the light has none.
+std::string ply_text(const SkeletonGraph& graph, const ImportancePoints* importance = nullptr);
 // The stats JSON "skeleton" object (no trailing newline).
 std::string stats_json_object(const Result& result);
 

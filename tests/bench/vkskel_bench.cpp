@@ -1,7 +1,8 @@
-// The traversal yardstick of scripts/bench.sh (not a test): one set of rays per scene (camera
-// rays and one diffuse bounce from their hits) traced by vkskel's bvh_trace kernel on the Vulkan
-// device and by Embree 3's rtcIntersect1 on the same cores, the same triangles and rays.
-// Prints one JSON line: scene, rays, vkskel_mrays, embree_mrays, ratio_vs_embree.
+// The benchmark's helpers (not a test). `vkskel_bench SCENE`: the traversal yardstick, one set
+// of rays per scene (camera rays and one diffuse bounce from their hits) traced by vkskel's
+// bvh_trace kernel on the Vulkan device and by Embree 3's rtcIntersect1 on the same cores, the
+// same triangles and rays; prints one JSON line: scene, rays, vkskel_mrays, embree_mrays,
+// ratio_vs_embree. `vkskel_bench relmse TEST.exr REF.exr`: the relMSE of an image.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 
 #include "host/bvh_trace.h"
 #include "host/error.h"
+#include "host/output_exr.h"
 #include "host/scene_gltf.h"
 #include "shared/sampling.h"
 
@@ -130,8 +132,23 @@ double vkskel_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, Bvh
     return double(rays.size()) / best * 1e-6;
 }
 
+// relMSE of an image against a reference: mean over pixels and channels of
+// (x - ref)^2 / (ref^2 + 0.01).
+int relmse(const std::string& test_path, const std::string& ref_path) {
+    Image test = read_exr(test_path), ref = read_exr(ref_path);
+    if (test.rgb.size() != ref.rgb.size()) throw Error("relmse: the images differ in size");
+    double sum = 0;
+    for (size_t i = 0; i < ref.rgb.size(); ++i) {
+        double d = double(test.rgb[i]) - ref.rgb[i];
+        sum += d * d / (double(ref.rgb[i]) * ref.rgb[i] + 0.01);
+    }
+    std::printf("%.6g\n", sum / double(ref.rgb.size()));
+    return 0;
+}
+
 int run(int argc, char** argv) {
-    if (argc < 2) throw Error("usage: vkskel_bench SCENE [WIDTH] [THREADS]");
+    if (argc == 4 && std::string(argv[1]) == "relmse") return relmse(argv[2], argv[3]);
+    if (argc < 2) throw Error("usage: vkskel_bench SCENE [WIDTH] [THREADS] | vkskel_bench relmse TEST.exr REF.exr");
     std::string path = argv[1];
     int width = argc > 2 ? std::atoi(argv[2]) : 512;
     int threads = argc > 3 ? std::atoi(argv[3]) : int(std::max(1u, std::thread::hardware_concurrency()));

@@ -18,7 +18,8 @@ struct FakeDevice {
     std::vector<std::vector<int>> hits;  // [sample][pixel]
     Refiner::RenderPixels render() {
         return [this](uint32_t sample, uint32_t first, uint32_t count) {
-            if (hits.size() <= sample) hits.resize(sample + 1, std::vector<int>(hits.empty() ? 0 : hits[0].size()));
+            if (hits.size() <= sample)
+                hits.resize(sample + 1, std::vector<int>(hits.empty() ? 0 : hits[0].size()));
             for (uint32_t p = first; p < first + count; ++p) ++hits[sample].at(p);
             now += seconds_per_pixel * count;
         };
@@ -66,7 +67,8 @@ TEST(PreviewRefine, TimeLimitStopsAfterAPass) {
     FakeDevice device;
     device.hits.assign(1, std::vector<int>(100, 0));
     RefineSettings s;
-    s.pixels = 100, s.max_piece = 100, s.target_spp = 1000, s.time_limit = 1.0, s.frame_budget = 0.1;
+    s.pixels = 100, s.max_piece = 100, s.target_spp = 1000, s.time_limit = 1.0,
+    s.frame_budget = 0.1;
     device.seconds_per_pixel = 0.01;  // one pass a second
     Refiner refiner(s, [&] { return device.now; });
     while (!refiner.done()) refiner.refine(device.render());
