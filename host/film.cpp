@@ -15,6 +15,27 @@ float variance_of_mean(double sum, double sum_sq, uint32_t n) {
     return float(variance / n);
 }
 
+// A distinct, bright colour for skeleton node `id` (a hash into [0.2, 1]^3); black for none.
+glm::vec3 node_colour(uint32_t id_plus_one) {
+    if (id_plus_one == 0) return glm::vec3(0.0f);
+    uint32_t h = id_plus_one * 0x9E3779B1u;
+    h ^= h >> 15, h *= 0x85EBCA77u, h ^= h >> 13;
+    return 0.2f + 0.8f * glm::vec3(h & 255u, (h >> 8) & 255u, (h >> 16) & 255u) / 255.0f;
+}
+
+// The skeleton layer: each pixel's node colour, or nothing when no pixel maps to a node.
+std::vector<float> skeleton_layer(const std::vector<shared::FilmPixel>& pixels) {
+    bool any = std::any_of(pixels.begin(), pixels.end(), [](const auto& p) { return p.normal.w > 0; });
+    if (!any) return {};
+    std::vector<float> layer;
+    layer.reserve(3 * pixels.size());
+    for (const auto& p : pixels) {
+        glm::vec3 c = node_colour(uint32_t(p.normal.w));
+        layer.insert(layer.end(), {c.x, c.y, c.z});
+    }
+    return layer;
+}
+
 }  // namespace
 
 Film::Film(const Device& device, uint32_t width, uint32_t height)
@@ -47,6 +68,7 @@ Image Film::read(const Device& device, uint32_t spp) const {
         }
         image.depth[i] = p.albedo.w * scale;
     }
+    image.skeleton = skeleton_layer(pixels);
     return image;
 }
 

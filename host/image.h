@@ -15,6 +15,7 @@ struct Image {
     std::vector<float> normal;    // 3 per pixel (X, Y, Z), or empty when absent
     std::vector<float> depth;     // 1 per pixel, or empty when absent
     std::vector<float> variance;  // 3 per pixel: the variance of each pixel's mean, or empty
+    std::vector<float> skeleton;  // 3 per pixel: a colour per skeleton node of the first hit, or empty
 };
 
 struct ImageMetadata {

@@ -25,12 +25,13 @@ struct Layer {
     std::array<const char*, 3> channels;
 };
 
-constexpr std::array<Layer, 5> kLayers = {{
+constexpr std::array<Layer, 6> kLayers = {{
     {&Image::rgb, 3, {"R", "G", "B"}},
     {&Image::albedo, 3, {"albedo.R", "albedo.G", "albedo.B"}},
     {&Image::normal, 3, {"normal.X", "normal.Y", "normal.Z"}},
     {&Image::depth, 1, {"depth.Z", nullptr, nullptr}},
     {&Image::variance, 3, {"variance.R", "variance.G", "variance.B"}},
+    {&Image::skeleton, 3, {"skeleton.R", "skeleton.G", "skeleton.B"}},
 }};
 
 // A pixel count beyond which read_exr refuses a file instead of allocating for it.

@@ -103,6 +103,17 @@ SurfaceHit surface_hit(PathState state) {
     return hit;
 }
 
+// The skeleton node of the void voxel just off the surface, on the side the ray came from;
+// -1 when there is none.
+int guide_node(vec3 position, vec3 side_normal) {
+    if ((params.image.w & RENDER_GUIDE) == 0u) return -1;
+    float voxel = params.guide_origin.w;
+    vec3 p = position + 0.5f * voxel * side_normal;
+    ivec3 v = ivec3(floor((p - params.guide_origin.xyz) / voxel));
+    if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(params.guide_dims.xyz)))) return -1;
+    return node_grid[uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z))];
+}
+
 // A ray origin off the surface on the side of `side`, far enough to escape self-intersection.
 vec3 offset_origin(vec3 p, vec3 geometric_normal, vec3 side) {
     float scale = 1e-4f * max(1.0f, max3(abs(p)));

@@ -16,4 +16,5 @@ void main() {
     film[pixel].radiance_sq.rgb += radiance * radiance;
     film[pixel].albedo += state.albedo;
     film[pixel].normal.xyz += state.normal.xyz;
+    film[pixel].normal.w = state.normal.w;  // the skeleton node of the last sample's first hit
 }

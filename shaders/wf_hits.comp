@@ -22,9 +22,13 @@ vec3 emitted(SurfaceHit hit, PathState state) {
     return weight * m.emission.rgb;
 }
 
+// The first hit's features: albedo, depth, normal, and the skeleton node it maps to (+1, 0 for
+// none) for the EXR's skeleton layer.
 void record_first_hit(uint path, SurfaceHit hit, float distance) {
     paths[path].albedo = vec4(materials[hit.material].base_color.rgb, distance);
-    paths[path].normal = vec4(hit.shading_normal, 0.0f);
+    vec3 side = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
+    float node = float(guide_node(hit.position, side) + 1);
+    paths[path].normal = vec4(hit.shading_normal, node);
 }
 
 void main() {

@@ -5,16 +5,6 @@
 // Russian roulette, and the continuing path back into the ray queue.
 #include "wf_common.glsl"
 
-// The skeleton node of the void voxel just off the surface, on the side the ray came from;
-// -1 when there is none.
-int guide_node(vec3 position, vec3 side_normal) {
-    float voxel = params.guide_origin.w;
-    vec3 p = position + 0.5f * voxel * side_normal;
-    ivec3 v = ivec3(floor((p - params.guide_origin.xyz) / voxel));
-    if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(params.guide_dims.xyz)))) return -1;
-    return node_grid[uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z))];
-}
-
 // The skeleton lobes at a vertex: toward each guided light's importance point of the node,
 // weighted by the light's choice probability; a light is left out where its point lies below
 // the surface or (optionally) is not visible. No lobe at all: the BRDF alone (c = 0).

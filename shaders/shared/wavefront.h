@@ -82,7 +82,7 @@ struct PathState {
     vec4 radiance;          // rgb accumulated, w unused
     vec4 hit;               // x = t (< 0: miss), y = bits(triangle), zw = barycentrics
     vec4 albedo;            // first hit: rgb albedo, w = depth (distance to first hit)
-    vec4 normal;            // first hit: xyz shading normal
+    vec4 normal;            // first hit: xyz shading normal, w = skeleton node + 1 (0: none)
 };
 
 // A shadow ray and what it carries if unoccluded.
@@ -109,7 +109,7 @@ struct FilmPixel {
     vec4 radiance;          // rgb sum, w = samples taken
     vec4 radiance_sq;       // rgb sum of squares (for the variance of the mean), w unused
     vec4 albedo;            // rgb sum, w = depth sum
-    vec4 normal;            // xyz sum, w unused
+    vec4 normal;            // xyz sum, w = the last sample's skeleton node + 1 (0: none)
 };
 
 SHARED_END

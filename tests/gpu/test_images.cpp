@@ -2,6 +2,7 @@
 // with many more samples by scripts/make_references.sh), by a block-wise test whose tolerance
 // comes from the variance of both images; a render with emission scaled by 1.05 must fail it;
 // NEE on and off must agree; the same seed must give the same image.
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 
@@ -84,7 +85,13 @@ TEST_P(SceneImage, MatchesReference) {
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SceneImage, ::testing::ValuesIn(SCENES));
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneImage, ::testing::ValuesIn(SCENES),
+                         [](const auto& info) {
+                             std::string name = info.param;
+                             for (char& c : name)
+                                 if (c == '-') c = '_';
+                             return name;
+                         });
 
 TEST(ImageTest, EmissionScaledBy105Fails) {
     TempDir dir;
@@ -138,7 +145,15 @@ std::vector<Strategy> strategies() {
     return all;
 }
 
-INSTANTIATE_TEST_SUITE_P(Strategies, GuidedImage, ::testing::ValuesIn(strategies()));
+// Test names such as corridor_sampling_mis_no_nee.
+std::string strategy_name(const ::testing::TestParamInfo<Strategy>& info) {
+    std::string name = info.param.scene + info.param.options;
+    for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Strategies, GuidedImage, ::testing::ValuesIn(strategies()), strategy_name);
 
 }  // namespace
 }  // namespace vkskel::test

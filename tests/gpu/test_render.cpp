@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,24 @@ TEST(Render, ExrAndStatsRecordTheRun) {
     for (const char* key : {"load", "bvh", "pipelines", "render", "total"})
         EXPECT_TRUE(stats["seconds"].contains(key)) << key;
     EXPECT_TRUE(stats["device"].contains("name"));
+}
+
+// The skeleton layer shows, per pixel, the node its first hit maps to: several nodes over the
+// door scene with guidance, no layer without it.
+TEST(Render, SkeletonLayerShowsTheNodes) {
+    TempDir dir;
+    std::string door = std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
+    RunResult run = run_vkskel("--scene " + door + " --out " + dir.file("g.exr") + " --width 32 --spp 1 --quiet");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    Image guided = read_exr(dir.file("g.exr"));
+    ASSERT_EQ(guided.skeleton.size(), guided.rgb.size());
+    std::set<std::vector<float>> colours;
+    for (size_t i = 0; i < guided.skeleton.size(); i += 3)
+        colours.insert({guided.skeleton[i], guided.skeleton[i + 1], guided.skeleton[i + 2]});
+    EXPECT_GT(colours.size(), 3u);
+    run = run_vkskel("--scene " + door + " --out " + dir.file("b.exr") + " --width 32 --spp 1 --quiet --sampling brdf");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    EXPECT_TRUE(read_exr(dir.file("b.exr")).skeleton.empty());
 }
 
 TEST(Render, TimeLimitStopsEarly) {
