@@ -47,25 +47,25 @@ uint queue_entry(uint queue) {
     return i < queues.snapshot[queue] ? i : INVALID_INDEX;
 }
 
-// The closest hit along a ray: (t, bits(triangle), barycentrics), t = -1 for a miss.
-vec4 trace_closest(vec3 origin, vec3 direction, float tmax) {
+BvhRay make_ray(vec3 origin, vec3 direction, float tmax) {
     BvhRay ray;
     ray.origin = origin;
     ray.tmin = 0.0f;
     ray.direction = direction;
     ray.tmax = tmax;
+    return ray;
+}
+
+// The closest hit along a ray: (t, bits(triangle), barycentrics), t = -1 for a miss.
+vec4 trace_closest(vec3 origin, vec3 direction, float tmax) {
     BvhHit hit;
-    if (!bvh_intersect_closest(ray, hit)) return vec4(-1.0f);
+    if (!bvh_intersect_closest(make_ray(origin, direction, tmax), hit)) return vec4(-1.0f);
     return vec4(hit.t, uintBitsToFloat(hit.triangle), hit.barycentrics);
 }
 
+// Whether anything lies along the ray before tmax (in units of `direction`).
 bool trace_occluded(vec3 origin, vec3 direction, float tmax) {
-    BvhRay ray;
-    ray.origin = origin;
-    ray.tmin = 0.0f;
-    ray.direction = direction;
-    ray.tmax = tmax;
-    return bvh_occluded(ray);
+    return bvh_occluded(make_ray(origin, direction, tmax));
 }
 
 void triangle_positions(uint triangle, OUT(vec3) p0, OUT(vec3) p1, OUT(vec3) p2) {
