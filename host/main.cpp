@@ -6,19 +6,14 @@
 #include "host/error.h"
 #include "host/preview.h"
 #include "host/render.h"
-#if __has_include("host/skeleton_command.h")
 #include "host/skeleton_command.h"
-#define HAVE_SKELETON_COMMAND 1
-#endif
 #include "host/vulkan.h"
 
 namespace {
 
 int run(const vkskel::ParseResult& parsed) {
     using Kind = vkskel::ParseResult::Kind;
-#ifdef HAVE_SKELETON_COMMAND
     if (parsed.kind == Kind::skeleton) return vkskel::run_skeleton_command(parsed.skeleton);
-#endif
     if (parsed.render.list_devices) {
         vkskel::print_devices();
         return 0;

@@ -80,6 +80,27 @@ TEST(Render, SkeletonLayerShowsTheNodes) {
     EXPECT_TRUE(read_exr(dir.file("b.exr")).skeleton.empty());
 }
 
+// `vkskel skeleton` writes the graph with each node's importance points, the void grid and the
+// stats object of DESIGN.md §3.
+TEST(SkeletonCommand, WritesPlyVoidAndStats) {
+    TempDir dir;
+    std::string door = std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
+    RunResult run = run_vkskel("skeleton --scene " + door + " --voxels 48 --out " + dir.file("s.ply") +
+                                   " --void " + dir.file("v.raw") + " --stats " + dir.file("s.json"),
+                               false);
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    std::ifstream ply(dir.file("s.ply"));
+    std::string text((std::istreambuf_iterator<char>(ply)), {});
+    EXPECT_NE(text.find("property float ix"), std::string::npos);
+    EXPECT_NE(text.find("element edge"), std::string::npos);
+    auto stats = nlohmann::json::parse(std::ifstream(dir.file("s.json")));
+    auto grid = stats["skeleton"]["grid"];
+    uint64_t voxels = grid[0].get<uint64_t>() * grid[1].get<uint64_t>() * grid[2].get<uint64_t>();
+    EXPECT_EQ(std::filesystem::file_size(dir.file("v.raw")), voxels);
+    EXPECT_GT(stats["skeleton"]["nodes"].get<int>(), 1);
+    EXPECT_EQ(stats["skeleton"]["betti_void"], stats["skeleton"]["betti_skeleton"]);
+}
+
 TEST(Render, TimeLimitStopsEarly) {
     TempDir dir;
     RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file("t.exr") +
