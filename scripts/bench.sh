@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Benchmarks (not tests): per scene, render throughput and time to first sample; the traversal
-# yardstick against Embree on the same rays; then the skeleton section. Prints a table and one
+# yardstick against Embree on the same rays; the skeleton section; skeleton guidance vs BRDF. Prints a table and one
 # JSON object per line. Environment: BENCH_SPP (64), BENCH_WIDTH (512), BENCH_SCENES.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -43,10 +43,13 @@ else
   echo "  skipped: build/vkskel_bench was not built (libembree-dev missing)"
 fi
 
-if [[ -x "$root/scripts/bench_skeleton.sh" ]]; then
-  echo
-  "$root/scripts/bench_skeleton.sh"
-fi
+echo
+"$root/scripts/bench_skeleton.sh"
+
+echo
+echo "skeleton guidance against BRDF sampling (relMSE against the 4096-spp references):"
+"$root/scripts/bench_guidance.sh"
+
 
 echo
 printf '%s\n' "${json_lines[@]}"
