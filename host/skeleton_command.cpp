@@ -80,25 +80,11 @@ RunStats run_stats(const std::string& scene_path, const skeleton::Result& r, dou
 }  // namespace
 
 std::vector<glm::vec3> skeleton_seeds(const Scene& scene, float voxel_size) {
+    // The camera first (the command requires it to be in the void), then the lights as the
+    // renderer's guidance places them.
     std::vector<glm::vec3> seeds;
-    // The camera first (the command requires it to be in the void).
     seeds.push_back(scene.cameras.empty() ? scene.bounds.center() : scene.cameras[0].position);
-    // Emissive triangles: centroid, half a voxel off the front side.
-    for (size_t t = 0; t < scene.triangle_count(); ++t) {
-        const uint32_t material = scene.material_ids[t];
-        if (material >= scene.materials.size() || !scene.materials[material].is_emissive())
-            continue;
-        const glm::vec3 a = scene.positions[3 * t], b = scene.positions[3 * t + 1],
-                        c = scene.positions[3 * t + 2];
-        const glm::vec3 n = glm::cross(b - a, c - a);
-        const float length = glm::length(n);
-        if (!(length > 0.0f)) continue;
-        seeds.push_back((a + b + c) / 3.0f + (0.5f * voxel_size / length) * n);
-    }
-    // Punctual lights with a position.
-    for (const PunctualLight& light : scene.lights) {
-        if (light.type != PunctualType::Directional) seeds.push_back(light.position);
-    }
+    for (const GuideLight& light : guide_lights(scene, voxel_size)) seeds.push_back(light.position);
     return seeds;
 }
 

@@ -11,8 +11,8 @@
 namespace vkskel {
 
 // The seeds whose empty components are kept: the first camera (or the centre of the bounds
-// when there is none), each emissive triangle's centroid pushed half a voxel along its normal,
-// and the positions of point and spot lights.
+// when there is none) and the lights as guidance places them (guide_lights: each emissive
+// primitive's centroid half a voxel off its mean normal, each point and spot light).
 std::vector<glm::vec3> skeleton_seeds(const Scene& scene, float voxel_size);
 
 // Runs the subcommand; returns the exit status. Throws vkskel::Error (one line) on bad input.
