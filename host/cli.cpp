@@ -123,6 +123,7 @@ struct RenderText {
     std::string c_skel = "0.5", strength = "2", voxels = "128", exposure = "0";
     std::string preview_frames;
     bool no_nee = false;
+    bool no_skeleton_visibility = false;
 };
 
 // The CLI11 application with every option of DESIGN.md §3 bound to its value.
@@ -183,6 +184,8 @@ void CommandLine::add_render_options() {
         ->type_name("S");
     a.add_option("--voxels", m_text.voxels, "voxels along the longest axis (default 128)")
         ->type_name("N");
+    a.add_flag("--no-skeleton-visibility", m_text.no_skeleton_visibility,
+               "keep the skeleton lobe where its importance point is hidden from the vertex");
     a.add_option("--device", m_render.device, "auto, cpu, gpu or a device index (default auto)")
         ->type_name("auto|cpu|gpu|INDEX");
     a.add_flag("--list-devices", m_render.list_devices, "list the Vulkan devices and exit");
@@ -243,6 +246,7 @@ Options CommandLine::finish_render() const {
     o.seed = parse_u64("--seed", t.seed);
     o.max_depth = parse_integer<uint32_t>("--max-depth", t.max_depth, 1, kMaxDepthLimit);
     o.nee = !t.no_nee;
+    o.skeleton_visibility = !t.no_skeleton_visibility;
     if (o.sampling != "brdf" && o.sampling != "skeleton" && o.sampling != "mis")
         throw Error("--sampling must be brdf, skeleton or mis (got '" + o.sampling + "')");
     o.c_skel = float(parse_real_in("--c-skel", t.c_skel, 0.0, 1.0));

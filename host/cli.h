@@ -29,6 +29,7 @@ struct Options {
     uint64_t seed = 0;               // --seed
     uint32_t max_depth = 64;         // --max-depth: a hard cap only; Russian roulette ends paths
     bool nee = true;                 // off with --no-nee
+    bool skeleton_visibility = true; // off with --no-skeleton-visibility: no shadow ray to imp_n
     std::string sampling = "mis";    // --sampling brdf|skeleton|mis
     float c_skel = 0.5f;             // --c-skel: probability of the skeleton lobe
     float skeleton_strength = 2.0f;  // --skeleton-strength

@@ -104,6 +104,7 @@ GuideOptions guide_options(const Options& options, const Camera& camera) {
     g.voxels = int(options.voxels);
     g.c = options.sampling == "skeleton" ? SKELETON_ONLY_C : options.c_skel;
     g.exponent = options.skeleton_strength;
+    g.visibility = options.skeleton_visibility;
     g.camera = camera;
     return g;
 }

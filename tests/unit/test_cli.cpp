@@ -324,3 +324,17 @@ TEST(Cli, Version) {
     EXPECT_EQ(version_string().rfind("vkskel ", 0), 0u);
     EXPECT_NE(version_string(), "vkskel unknown");
 }
+
+namespace vkskel {
+namespace {
+
+// The skeleton's visibility fallback is on by default and off with its flag.
+TEST(Cli, SkeletonVisibilityFlag) {
+    const char* plain[] = {"vkskel", "--scene", "x.gltf"};
+    const char* off[] = {"vkskel", "--scene", "x.gltf", "--no-skeleton-visibility"};
+    EXPECT_TRUE(parse_command_line(3, plain).render.skeleton_visibility);
+    EXPECT_FALSE(parse_command_line(4, off).render.skeleton_visibility);
+}
+
+}  // namespace
+}  // namespace vkskel
