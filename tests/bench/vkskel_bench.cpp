@@ -122,7 +122,7 @@ double embree_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, int
 }
 
 double vkskel_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, BvhBinding binding) {
-    Device device({"auto", false});
+    Device device(DeviceOptions{});
     BvhTracer tracer(device, bvh, binding);
     double best = 1e30;
     for (int run = 0; run < 3; ++run) {

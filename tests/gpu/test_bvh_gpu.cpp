@@ -63,7 +63,9 @@ shared::BvhHit brute_force(const Bvh& bvh, const shared::BvhRay& ray) {
 
 void expect_gpu_matches_brute_force(const std::vector<glm::vec3>& positions, std::mt19937& rng,
                                     BvhBinding binding = BvhBinding::texel) {
-    Device device({"auto", true});
+    DeviceOptions options;
+    options.validate = true;
+    Device device(options);
     Bvh bvh = build_bvh(positions);
     BvhTracer tracer(device, bvh, binding);
     auto rays = random_rays(rng, 20000);

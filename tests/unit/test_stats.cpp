@@ -25,7 +25,7 @@ RunStats full_stats() {
     s.spp = 64;
     s.seed = 18446744073709551615ull;
     s.sampling = "mis";
-    s.seconds = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 10.0, 12.5};
+    s.seconds = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 10.0, 12.5, {}};
     s.rays = RayCounts{123456789012ull, 98765};
     s.mrays_per_second = 42.5;
     SkeletonStats k;
