@@ -51,20 +51,6 @@ skeleton::Visibility bvh_visibility(const Bvh& bvh) {
     };
 }
 
-SkeletonStats skeleton_stats(const skeleton::Result& r) {
-    SkeletonStats s;
-    for (int k = 0; k < 3; ++k) {
-        s.grid[k] = uint32_t(r.grid.dims[k]);
-        s.origin[k] = r.grid.origin[k];
-        s.betti_void[k] = uint64_t(r.stats.betti_void.b[k]);
-        s.betti_skeleton[k] = uint64_t(r.stats.betti_skeleton.b[k]);
-    }
-    s.voxel_size = r.grid.voxel_size;
-    s.void_voxels = r.stats.void_voxels;
-    s.nodes = r.graph.nodes.size();
-    s.edges = r.graph.edges.size();
-    return s;
-}
 
 // The kernels' arrays: node grid and (point, valid) per (node, guided light).
 void fill_gpu_arrays(const skeleton::Result& r, const skeleton::ImportancePoints& points, Guide& g) {
@@ -79,6 +65,21 @@ void fill_gpu_arrays(const skeleton::Result& r, const skeleton::ImportancePoints
 }
 
 }  // namespace
+
+SkeletonStats skeleton_stats(const skeleton::Result& r) {
+    SkeletonStats s;
+    for (int k = 0; k < 3; ++k) {
+        s.grid[k] = uint32_t(r.grid.dims[k]);
+        s.origin[k] = r.grid.origin[k];
+        s.betti_void[k] = uint64_t(r.stats.betti_void.b[k]);
+        s.betti_skeleton[k] = uint64_t(r.stats.betti_skeleton.b[k]);
+    }
+    s.voxel_size = r.grid.voxel_size;
+    s.void_voxels = r.stats.void_voxels;
+    s.nodes = r.graph.nodes.size();
+    s.edges = r.graph.edges.size();
+    return s;
+}
 
 std::vector<GuideLight> guide_lights(const Scene& scene, float voxel_size) {
     std::vector<GuideLight> lights;

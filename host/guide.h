@@ -11,6 +11,7 @@
 #include "host/stats.h"
 #include "shared/wavefront.h"
 #include "skeleton/importance.h"
+#include "skeleton/skeleton.h"
 
 namespace vkskel {
 
@@ -38,6 +39,9 @@ struct Guide {
     SkeletonStats stats;
     double seconds_voxelize = 0, seconds_skeleton = 0, seconds_importance = 0;
 };
+
+// The stats object's "skeleton" block (DESIGN.md §3) of a skeleton.
+SkeletonStats skeleton_stats(const skeleton::Result& result);
 
 // The lights the skeleton guides toward, most powerful first (all of them).
 std::vector<GuideLight> guide_lights(const Scene& scene, float voxel_size);

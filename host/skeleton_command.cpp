@@ -49,18 +49,7 @@ RunStats run_stats(const std::string& scene_path, const skeleton::Result& r, dou
     stats.seconds.voxelize = r.stats.seconds.voxelize;
     stats.seconds.skeleton = r.stats.seconds.skeleton;
     stats.seconds.total = total;
-    SkeletonStats s;
-    for (int k = 0; k < 3; ++k) {
-        s.grid[k] = static_cast<uint32_t>(r.grid.dims[k]);
-        s.origin[k] = r.grid.origin[k];
-        s.betti_void[k] = static_cast<uint64_t>(r.stats.betti_void.b[k]);
-        s.betti_skeleton[k] = static_cast<uint64_t>(r.stats.betti_skeleton.b[k]);
-    }
-    s.voxel_size = r.grid.voxel_size;
-    s.void_voxels = r.stats.void_voxels;
-    s.nodes = r.graph.nodes.size();
-    s.edges = r.graph.edges.size();
-    stats.skeleton = s;
+    stats.skeleton = skeleton_stats(r);
     return stats;
 }
 

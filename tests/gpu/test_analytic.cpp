@@ -112,20 +112,20 @@ TestScene plane_under_light(float rho, float le, float half, float h) {
     return scene;
 }
 
-TEST_P(Analytic, PlaneUnderParallelLight) {
+// The plane's exact radiance, rendered with `options`.
+void expect_plane_agrees(const std::string& options) {
     const float rho = 0.5f, le = 4.0f, half = 0.5f, h = 1.0f;
     double expected = rho * le * 4.0 * corner_view_factor(half, half, h);
     TempDir dir;
-    auto scene = plane_under_light(rho, le, half, h);
-    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 64" + sampling()), expected);
+    expect_agrees(render_mean(dir, plane_under_light(rho, le, half, h), options), expected);
+}
+
+TEST_P(Analytic, PlaneUnderParallelLight) {
+    expect_plane_agrees("--width 16 --height 16 --spp 64" + sampling());
 }
 
 TEST_P(Analytic, PlaneUnderParallelLightWithoutNee) {
-    const float rho = 0.5f, le = 4.0f, half = 0.5f, h = 1.0f;
-    double expected = rho * le * 4.0 * corner_view_factor(half, half, h);
-    TempDir dir;
-    auto scene = plane_under_light(rho, le, half, h);
-    expect_agrees(render_mean(dir, scene, "--width 16 --height 16 --spp 256 --no-nee" + sampling()), expected);
+    expect_plane_agrees("--width 16 --height 16 --spp 256 --no-nee" + sampling());
 }
 
 }  // namespace
