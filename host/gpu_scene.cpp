@@ -10,6 +10,10 @@ shared::Material to_gpu(const Material& m) {
     g.specular = glm::vec4(m.specular_color, m.specular);
     uint32_t flags = m.double_sided ? shared::MATERIAL_DOUBLE_SIDED : 0u;
     g.params = glm::vec4(m.metallic, m.roughness, m.ior, glm::uintBitsToFloat(flags));
+    g.transmission = glm::vec4(0.0f);
+    g.attenuation = glm::vec4(0.0f);
+    g.textures = glm::uvec4(shared::INVALID_INDEX);
+    g.textures2 = glm::uvec4(shared::INVALID_INDEX);
     return g;
 }
 

@@ -18,6 +18,36 @@ struct Bounds {
     glm::vec3 extent() const { return max - min; }
 };
 
+// A glTF sampler: wrap modes and the magnification filter (minification is bilinear too: the
+// renderer has no mip chain; pixel filtering over many samples averages the texture).
+enum class Wrap : uint32_t { Repeat = 0, ClampToEdge = 1, MirroredRepeat = 2 };
+
+struct Sampler {
+    Wrap wrap_s = Wrap::Repeat;
+    Wrap wrap_t = Wrap::Repeat;
+    bool nearest = false;          // magFilter NEAREST; bilinear otherwise
+};
+
+// A decoded image: 8-bit RGBA, rows top to bottom (glTF uv (0,0) is the top-left texel).
+struct TextureImage {
+    std::string name;
+    uint32_t width = 0;
+    uint32_t height = 0;
+    std::vector<uint8_t> rgba;     // width x height x 4
+};
+
+// A material's textureInfo: which image, sampled how, through which uv set and transform.
+struct TextureRef {
+    int32_t image = -1;            // index into Scene::images; -1 = no texture
+    Sampler sampler;
+    uint32_t texcoord = 0;         // TEXCOORD_n (0 or 1)
+    // KHR_texture_transform as a 3x3 matrix: uv' = transform * (u, v, 1).
+    glm::mat3 transform{1.0f};
+    bool present() const { return image >= 0; }
+};
+
+enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };
+
 struct Material {
     std::string name;
     glm::vec3 base_color{1.0f};
@@ -29,6 +59,19 @@ struct Material {
     glm::vec3 specular_color{1.0f};
     float ior = 1.5f;
     bool double_sided = false;
+    AlphaMode alpha_mode = AlphaMode::Opaque;
+    float alpha_cutoff = 0.5f;
+    // KHR_materials_transmission / _volume: thin-walled unless a volume gives a thickness.
+    float transmission = 0.0f;
+    float thickness = 0.0f;        // thicknessFactor; 0 = thin-walled
+    glm::vec3 attenuation_color{1.0f};
+    float attenuation_distance = 1e30f;  // +inf in glTF terms: no absorption
+    float normal_scale = 1.0f;     // normalTexture.scale
+    TextureRef base_color_texture;         // sRGB; rgb x base_color, a x alpha
+    TextureRef metallic_roughness_texture; // linear; B x metallic, G x roughness
+    TextureRef emissive_texture;           // sRGB; x emission
+    TextureRef normal_texture;             // linear, tangent space
+    TextureRef transmission_texture;       // linear; R x transmission
     bool is_emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
 };
 
@@ -61,13 +104,18 @@ struct Scene {
     std::string path;
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;    // per vertex, world space, unit (flat when absent)
-    std::vector<glm::vec2> uvs;        // per vertex (0 when absent)
+    std::vector<glm::vec2> uvs;        // per vertex: TEXCOORD_0 (0 when absent)
+    std::vector<glm::vec2> uvs1;       // per vertex: TEXCOORD_1 (0 when absent)
+    // Per vertex, world space: xyz unit tangent, w = bitangent sign (+1 or -1); from TANGENT, or
+    // generated from the uv set of the normal texture where a material has one, else (1,0,0,1).
+    std::vector<glm::vec4> tangents;
     std::vector<uint32_t> material_ids;  // per triangle
     std::vector<uint32_t> primitive_ids; // per triangle: the glTF primitive instance it came from
     uint32_t primitive_count = 0;
     std::vector<Material> materials;     // never empty after loading (a default is added)
     std::vector<Camera> cameras;         // world space, in glTF node order
     std::vector<PunctualLight> lights;
+    std::vector<TextureImage> images;          // decoded, referenced by materials' TextureRefs
     Bounds bounds;
     size_t degenerate_triangles = 0;     // skipped while loading
 

@@ -9,14 +9,35 @@ SHARED_BEGIN
 
 // Material flags (Material.params.w holds them as float bits).
 const uint MATERIAL_DOUBLE_SIDED = 1u;
+const uint MATERIAL_ALPHA_MASK = 2u;    // alphaMode MASK: opaque where alpha >= cutoff
+const uint MATERIAL_ALPHA_BLEND = 4u;   // alphaMode BLEND: stochastic opacity alpha
+const uint MATERIAL_THIN_WALLED = 8u;   // transmission without a volume (thickness 0)
 
 // The glTF metallic-roughness material with KHR_materials_specular / _ior /
-// _emissive_strength folded in.
+// _emissive_strength / _transmission / _volume folded in. Texture slots index TextureSlot.
 struct Material {
     vec4 base_color;      // rgb linear base colour, a = alpha
-    vec4 emission;        // rgb emitted radiance (factor x strength), a unused
+    vec4 emission;        // rgb emitted radiance (factor x strength), a = normal texture scale
     vec4 specular;        // rgb KHR specularColorFactor, a = specularFactor
     vec4 params;          // x metallic, y perceptual roughness, z ior, w = uintBitsToFloat(flags)
+    vec4 transmission;    // x transmission factor, y alpha cutoff, z thickness factor, w unused
+    vec4 attenuation;     // rgb absorption coefficient per unit length (-ln(colour) / distance)
+    uvec4 textures;       // slots: base colour, metallic-roughness, emissive, normal; INVALID_INDEX = none
+    uvec4 textures2;      // x transmission slot; yzw unused (INVALID_INDEX)
+};
+
+// Texture flags (TextureSlot.image.w): wrap s in bits 0-1, wrap t in bits 2-3 (0 repeat,
+// 1 clamp to edge, 2 mirrored repeat), then these.
+const uint TEXTURE_NEAREST = 16u;       // magFilter NEAREST; bilinear otherwise
+const uint TEXTURE_SRGB = 32u;          // texels are sRGB-encoded colour (base colour, emissive)
+const uint TEXTURE_TEXCOORD1 = 64u;     // sampled through TEXCOORD_1
+
+// One textureInfo of one material: an image in the texel buffer (RGBA8, rows top to bottom),
+// its sampler, uv set and KHR_texture_transform.
+struct TextureSlot {
+    uvec4 image;          // x first texel, y width, z height, w flags
+    vec4 transform_u;     // u' = dot(transform_u.xyz, vec3(u, v, 1))
+    vec4 transform_v;     // v' = dot(transform_v.xyz, vec3(u, v, 1))
 };
 
 // Per-triangle shading data, in BVH triangle order.
@@ -41,8 +62,10 @@ SHARED_END
 #ifdef __cplusplus
 #include <cstddef>
 namespace vkskel::shared {
-static_assert(sizeof(Material) == 64);
+static_assert(sizeof(Material) == 128);
 static_assert(offsetof(Material, emission) == 16 && offsetof(Material, params) == 48);
+static_assert(offsetof(Material, transmission) == 64 && offsetof(Material, textures) == 96);
+static_assert(sizeof(TextureSlot) == 48 && offsetof(TextureSlot, transform_v) == 32);
 static_assert(sizeof(TriangleShading) == 80);
 static_assert(offsetof(TriangleShading, uv01) == 48 && offsetof(TriangleShading, uv2_ids) == 64);
 static_assert(sizeof(EmissiveTriangle) == 64);
