@@ -52,12 +52,16 @@ skeleton::Visibility bvh_visibility(const Bvh& bvh) {
 }
 
 
-// The kernels' arrays: node grid and (point, valid) per (node, guided light).
+// The kernels' arrays: node grid and (point, guided) per (node, guided light). A node that sees
+// the light is not guided toward it: next-event estimation covers that light there, and a lobe
+// would only spend samples that miss it (measured on the open box of tests/gpu/test_guidance).
 void fill_gpu_arrays(const skeleton::Result& r, const skeleton::ImportancePoints& points, Guide& g) {
     g.node_grid = r.node_grid;
     g.importance.resize(points.points.size());
-    for (size_t i = 0; i < points.points.size(); ++i)
-        g.importance[i] = glm::vec4(points.points[i], points.valid[i] ? 1.0f : 0.0f);
+    for (size_t i = 0; i < points.points.size(); ++i) {
+        bool guided = points.valid[i] && !points.sees_light[i];
+        g.importance[i] = glm::vec4(points.points[i], guided ? 1.0f : 0.0f);
+    }
     for (const auto& node : r.graph.nodes) g.node_positions.push_back(node.position);
     g.origin = r.grid.origin;
     g.voxel_size = r.grid.voxel_size;

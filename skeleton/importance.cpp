@@ -82,6 +82,7 @@ ImportancePoints compute_importance(const SkeletonGraph& graph, const std::vecto
     result.light_count = uint32_t(lights.size());
     result.points.assign(nodes * lights.size(), glm::vec3(0.0f));
     result.valid.assign(nodes * lights.size(), 0);
+    result.sees_light.assign(nodes * lights.size(), 0);
     for (size_t l = 0; l < lights.size(); ++l) {
         int32_t root = nodes ? light_node(graph, lights[l], visible) : -1;
         result.light_nodes.push_back(root);
@@ -90,8 +91,10 @@ ImportancePoints compute_importance(const SkeletonGraph& graph, const std::vecto
         // Each node's point depends only on the tree: independent work, on every core.
         parallel_for(nodes, threads, [&](size_t n) {
             if (paths.cost[n] == INFINITE_COST) return;
-            result.points[n * lights.size() + l] = importance_point(graph, paths, int32_t(n), visible);
-            result.valid[n * lights.size() + l] = 1;
+            size_t i = n * lights.size() + l;
+            result.points[i] = importance_point(graph, paths, int32_t(n), visible);
+            result.valid[i] = 1;
+            result.sees_light[i] = visible(graph.nodes[n].position, lights[l]) ? 1 : 0;
         });
     }
     return result;

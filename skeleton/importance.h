@@ -38,12 +38,14 @@ glm::vec3 importance_point(const SkeletonGraph& graph, const ShortestPaths& path
                            const Visibility& visible);
 
 // Points for every (node, light): points[node * light_count + light]; valid is 0 where the light
-// has no visible node or the node cannot reach it.
+// has no visible node or the node cannot reach it. sees_light is 1 where the node sees the light
+// itself: there next-event estimation already samples the light, and the renderer does not guide.
 struct ImportancePoints {
     uint32_t light_count = 0;
     std::vector<int32_t> light_nodes;  // n_L per light, -1 when none
     std::vector<glm::vec3> points;
     std::vector<uint8_t> valid;
+    std::vector<uint8_t> sees_light;
 };
 
 ImportancePoints compute_importance(const SkeletonGraph& graph, const std::vector<glm::vec3>& lights,

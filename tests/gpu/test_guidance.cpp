@@ -44,10 +44,9 @@ double summed_variance(const TempDir& dir, const std::string& sampling) {
     return std::accumulate(image.variance.begin(), image.variance.end(), 0.0);
 }
 
-// DISABLED: it fails today (mis 1.34x the variance of brdf at 64 spp): with the light directly
-// visible, the lobe toward it duplicates next-event estimation and its samples that miss leave
-// the box. Issue 4 keeps this open; enable once the fallback rule handles it.
-TEST(Guidance, DISABLED_NoWorseThanBrdfWhereTheSkeletonCannotHelp) {
+// Without the rule that nodes seeing a light are not guided toward it, this fails (mis 1.34x the
+// variance of brdf): the lobe duplicates next-event estimation and its misses leave the box.
+TEST(Guidance, NoWorseThanBrdfWhereTheSkeletonCannotHelp) {
     TempDir dir;
     open_box().write(dir.file("box.gltf"));
     double brdf = summed_variance(dir, "brdf");

@@ -28,6 +28,11 @@ std::string cornell() {
     return std::string(VKSKEL_SCENES_DIR) + "/cornell-box.gltf";
 }
 
+// A scene where the skeleton guides (in the Cornell box every node sees the light: no lobe).
+std::string door() {
+    return std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
+}
+
 // Sets (or, with nullopt, unsets) an environment variable for the scope.
 class ScopedEnv {
 public:
@@ -132,9 +137,10 @@ bool contains(const std::string& text, const std::string& part) {
 }
 
 // A headless PNG of the Cornell box, 64 wide, with extra options (BRDF sampling unless they say).
-Png headless(const TempDir& dir, const std::string& name, const std::string& extra) {
+Png headless(const TempDir& dir, const std::string& name, const std::string& extra,
+             const std::string& scene = cornell()) {
     std::string sampling = contains(extra, "--sampling") ? "" : " --sampling brdf";
-    RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file(name) +
+    RunResult run = run_vkskel("--scene " + scene + " --out " + dir.file(name) +
                                " --width 64 --seed 7 --quiet" + sampling + " " + extra);
     EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
     return read_png(dir.file(name));
@@ -150,9 +156,9 @@ protected:
 
     // `vkskel --preview` on the Cornell box, 64 wide, with extra options (BRDF sampling unless
     // they say).
-    RunResult preview(const std::string& extra) {
+    RunResult preview(const std::string& extra, const std::string& scene = cornell()) {
         std::string sampling = contains(extra, "--sampling") ? "" : " --sampling brdf";
-        return run_vkskel("--scene " + cornell() + " --preview --width 64 --seed 7" + sampling +
+        return run_vkskel("--scene " + scene + " --preview --width 64 --seed 7" + sampling +
                           " " + extra);
     }
 
@@ -195,14 +201,15 @@ TEST_F(Preview, KeysSwitchNeeAndExposure) {
 // 2 switches BRDF sampling to the skeleton's: the image is the --sampling skeleton render's.
 TEST_F(Preview, KeyTwoSwitchesToSkeletonSampling) {
     TempDir dir;
-    RunResult run = preview("--spp 2 --preview-frames 10 --preview-keys 0:2 --screenshot " +
-                            dir.file("shot.png"));
+    RunResult run = preview(
+        "--spp 2 --preview-frames 10 --preview-keys 0:2 --screenshot " + dir.file("shot.png"), door());
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     EXPECT_TRUE(contains(run.stderr_text, "sampling skeleton")) << run.stderr_text;
     Png shot = read_png(dir.file("shot.png"));
-    EXPECT_LE(mean_abs_difference(shot, headless(dir, "skel.png", "--spp 2 --sampling skeleton")),
+    EXPECT_LE(mean_abs_difference(
+                  shot, headless(dir, "skel.png", "--spp 2 --sampling skeleton", door())),
               0.5);
-    EXPECT_GT(mean_abs_difference(shot, headless(dir, "brdf.png", "--spp 2")), 2.0);
+    EXPECT_GT(mean_abs_difference(shot, headless(dir, "brdf.png", "--spp 2", door())), 2.0);
 }
 
 // 1 switches mis (the default) to BRDF sampling alone.
@@ -210,11 +217,13 @@ TEST_F(Preview, KeyOneSwitchesMisToBrdf) {
     TempDir dir;
     RunResult run =
         preview("--sampling mis --spp 2 --preview-frames 10 --preview-keys 0:1 --screenshot " +
-                dir.file("shot.png"));
+                    dir.file("shot.png"),
+                door());
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     Png shot = read_png(dir.file("shot.png"));
-    EXPECT_LE(mean_abs_difference(shot, headless(dir, "brdf.png", "--spp 2")), 0.5);
-    EXPECT_GT(mean_abs_difference(shot, headless(dir, "mis.png", "--spp 2 --sampling mis")), 1.0);
+    EXPECT_LE(mean_abs_difference(shot, headless(dir, "brdf.png", "--spp 2", door())), 0.5);
+    EXPECT_GT(
+        mean_abs_difference(shot, headless(dir, "mis.png", "--spp 2 --sampling mis", door())), 1.0);
 }
 
 // A resize recreates the swapchain and the film at the new size, P saves EXR and PNG, Esc

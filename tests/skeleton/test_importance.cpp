@@ -96,5 +96,14 @@ TEST(Importance, EveryNodeAndLightGetsAPointOrIsMarkedInvalid) {
     EXPECT_FLOAT_EQ(points.points[2 * 2].x, 3.0f);
 }
 
+TEST(Importance, MarksTheNodesThatSeeTheLightItself) {
+    // The chain with its wall at x = 1.5: nodes 2, 3, 4 see the light at x = 4.6; 0 and 1 do not.
+    SkeletonGraph g = make_graph({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}},
+                                 {{{0, 1}}, {{1, 2}}, {{2, 3}}, {{3, 4}}});
+    ImportancePoints points = compute_importance(g, {{4.6f, 0, 0}}, wall_at_one_and_a_half, 2);
+    EXPECT_EQ(points.sees_light, (std::vector<uint8_t>{0, 0, 1, 1, 1}));
+    EXPECT_EQ(points.valid, (std::vector<uint8_t>{1, 1, 1, 1, 1}));
+}
+
 }  // namespace
 }  // namespace vkskel::skeleton
