@@ -49,10 +49,11 @@ target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_
 
 # A whole headless render: scene -> BVH -> device -> wavefront -> image and stats.
 vkskel_module(vkskel_render render.cpp)
-target_link_libraries(vkskel_render PUBLIC vkskel_vulkan vkskel_output vkskel_scene vkskel_bvh)
+target_link_libraries(vkskel_render PUBLIC vkskel_vulkan vkskel_output vkskel_scene vkskel_bvh vkskel_cli)
 
-# The preview's camera controller and progressive schedule (pure CPU, unit-tested).
-vkskel_module(vkskel_preview_view preview_camera.cpp preview_refine.cpp)
+# The preview's camera controller, progressive schedule and skeleton overlay (pure CPU,
+# unit-tested).
+vkskel_module(vkskel_preview_view preview_camera.cpp preview_refine.cpp preview_overlay.cpp)
 
 # The windowed preview (--preview): GLFW window, swapchain, tone-map kernel, text.
 find_package(glfw3 REQUIRED)

@@ -63,6 +63,7 @@ void fill_gpu_arrays(const skeleton::Result& r, const skeleton::ImportancePoints
         g.importance[i] = glm::vec4(points.points[i], guided ? 1.0f : 0.0f);
     }
     for (const auto& node : r.graph.nodes) g.node_positions.push_back(node.position);
+    g.edges = r.graph.edges;
     g.origin = r.grid.origin;
     g.voxel_size = r.grid.voxel_size;
     g.dims = r.grid.dims;

@@ -3,6 +3,7 @@
 // toward (each emissive primitive, each positioned punctual light; the most powerful
 // GUIDE_MAX_LOBES of them), their importance points with visibility from the host BVH, and the
 // arrays the kernels read (node grid, importance points, parameters).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct Guide {
     std::vector<int32_t> node_grid;       // per voxel, x fastest
     std::vector<glm::vec4> importance;    // per (node, guided light)
     std::vector<glm::vec3> node_positions;
+    std::vector<std::array<int32_t, 2>> edges;  // the skeleton graph's (for the preview's overlay)
     std::vector<GuideLight> lights;       // the guided lights, most powerful first
     glm::vec3 origin{0.0f};
     float voxel_size = 1.0f;

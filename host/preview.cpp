@@ -1,10 +1,13 @@
 #include "host/preview.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -13,12 +16,14 @@
 #include "host/output_png.h"
 #include "host/preview_camera.h"
 #include "host/preview_frame.h"
+#include "host/preview_overlay.h"
 #include "host/preview_refine.h"
 #include "host/preview_swapchain.h"
 #include "host/preview_text.h"
 #include "host/preview_window.h"
 #include "host/progress.h"
 #include "host/render.h"
+#include "host/stats.h"
 
 namespace vkskel {
 namespace {
@@ -74,6 +79,14 @@ Image shown_image(const Device& device, const Film& film, uint32_t& spp) {
     return image;
 }
 
+// Whether a path names a PNG (by its extension, any case).
+bool is_png(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    return ext == ".png";
+}
+
 // "+1.5" for an exposure.
 std::string signed_text(float value) {
     char text[32];
@@ -93,6 +106,8 @@ private:
     void handle_key(int key);
     void move_camera(const Input& input);
     void restart_view();
+    void toggle_overlay();
+    void refresh_overlay();
     void resize(vk::Extent2D size);
     void match_film();
     void rebuild_wavefront(vk::Extent2D size);
@@ -103,12 +118,16 @@ private:
     void apply_sampling();
     void say(const std::string& message);
     void screenshot();
-    void write(const std::string& path) const;
+    std::filesystem::path shot_base() const;
+    void capture();
+    void write(const std::string& path, bool with_overlay);
     void finish();
+    void write_stats_file() const;
     Wavefront& wavefront() { return *m_state.wavefront; }
     uint32_t pixels() const { return m_state.settings.width * m_state.settings.height; }
 
     const Options& m_options;
+    double m_start = monotonic_seconds();
     std::vector<ScriptedInput> m_script;
     size_t m_script_next = 0;
     RenderState m_state;
@@ -123,7 +142,8 @@ private:
     std::string m_sampling;
     float m_exposure;
     bool m_close = false, m_recreate = false;
-    uint32_t m_frames = 0, m_shots = 0;
+    uint32_t m_frames = 0, m_shots = 0, m_captures = 0;
+    bool m_capture = false;  // a scripted capture is due after this frame
     double m_last_frame;
     // Status: rays per second over the last interval, and the last message of a key.
     double m_status_time, m_mrays = 0;
@@ -132,6 +152,14 @@ private:
     double m_message_until = 0;
     std::string m_text_key;
     std::vector<uint32_t> m_text;
+    // The skeleton overlay (K): on or off, and its pixels for the current view and film.
+    bool m_overlay = false, m_overlay_stale = true;
+    OverlayImage m_overlay_pixels;
+    // For --stats: the rays of the wavefronts already replaced, the seconds spent rendering,
+    // and when the first complete pass was done.
+    RayCounts m_rays_before;
+    double m_render_seconds = 0;
+    std::optional<double> m_first_pass;
 };
 
 Preview::Preview(const Options& options, const Glfw& glfw)
@@ -185,9 +213,23 @@ void Preview::frame() {
     if (m_recreate || size.width != extent.width || size.height != extent.height) resize(size);
     refine();
     update_status();
+    refresh_overlay();
     auto shown = m_presenter.show(m_swapchain, wavefront().film(), m_exposure, text());
     if (shown != FramePresenter::Shown::recreate) ++m_frames;
     m_recreate = shown != FramePresenter::Shown::frame;
+    if (m_capture && shown != FramePresenter::Shown::recreate) capture();
+}
+
+// A scripted capture: the frame just shown as <screenshot stem>-window-N.ppm (binary P6).
+void Preview::capture() {
+    m_capture = false;
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> rgb = m_presenter.shown_rgb(width, height);
+    std::string path = shot_base().string() + "-window-" + std::to_string(++m_captures) + ".ppm";
+    std::ofstream out(path, std::ios::binary);
+    out << "P6\n" << width << " " << height << "\n255\n";
+    out.write(reinterpret_cast<const char*>(rgb.data()), std::streamsize(rgb.size()));
+    if (!out) throw Error("cannot write " + path);
 }
 
 // The --preview-keys events due by this frame.
@@ -195,10 +237,16 @@ void Preview::play_script() {
     for (; m_script_next < m_script.size() && m_script[m_script_next].frame <= m_frames;
          ++m_script_next) {
         const ScriptedInput& input = m_script[m_script_next];
-        if (input.key)
+        if (input.key) {
             handle_key(input.key);
-        else
+        } else if (input.capture) {
+            m_capture = true;
+        } else if (input.width) {
             m_window.set_size(input.width, input.height);
+        } else {
+            m_camera.orbit(input.drag);
+            restart_view();
+        }
     }
 }
 
@@ -230,7 +278,7 @@ void Preview::handle_key(int key) {
             m_exposure -= kExposureStep;
             break;
         case GLFW_KEY_K:
-            say("the skeleton overlay is not available yet");
+            toggle_overlay();
             break;
         case GLFW_KEY_P:
             screenshot();
@@ -265,6 +313,29 @@ void Preview::move_camera(const Input& input) {
 void Preview::restart_view() {
     wavefront().set_view(m_camera.camera(), m_nee);
     m_refiner.restart(pixels(), wavefront().pool_paths());
+    m_overlay_stale = true;
+}
+
+// K: the skeleton overlay on or off; the preview builds the skeleton whatever --sampling says
+// (for the keys 2 and 3), so it is there unless the scene has none.
+void Preview::toggle_overlay() {
+    const Guide* guide = m_state.guide.get();
+    if (!guide || guide->node_positions.empty())
+        return say("skeleton overlay: not available (this scene has no skeleton)");
+    m_overlay = !m_overlay;
+    m_overlay_stale = true;
+    std::string unused = m_sampling == "brdf" ? " (brdf sampling does not use it)" : "";
+    say(m_overlay ? "skeleton overlay on" + unused : "skeleton overlay off");
+}
+
+// The overlay's pixels for the current camera and film, given to the presenter.
+void Preview::refresh_overlay() {
+    if (!m_overlay_stale) return;
+    m_overlay_stale = false;
+    if (!m_overlay) return m_presenter.set_overlay(nullptr);
+    m_overlay_pixels = draw_overlay(*m_state.guide, m_camera.camera(), m_state.settings.width,
+                                    m_state.settings.height);
+    m_presenter.set_overlay(&m_overlay_pixels);
 }
 
 // A new swapchain for the window's size, and a film of the swapchain's size.
@@ -287,18 +358,26 @@ void Preview::rebuild_wavefront(vk::Extent2D size) {
     settings.height = size.height;
     settings.camera = m_camera.camera();
     settings.nee = m_nee;
+    RayCounts done = wavefront().ray_counts();
+    m_rays_before.extension += done.extension;
+    m_rays_before.shadow += done.shadow;
     m_state.wavefront.reset();
     m_state.wavefront = std::make_unique<Wavefront>(*m_state.device, m_state.buffers,
                                                     m_state.light_count, settings);
     m_refiner.restart(pixels(), wavefront().pool_paths());
     m_status_rays = 0;
+    m_overlay_stale = true;
 }
 
 void Preview::refine() {
     Wavefront& w = wavefront();
+    double start = monotonic_seconds();
     m_refiner.refine([&w](uint32_t sample, uint32_t first, uint32_t count) {
         w.render_pixels(sample, first, count);
     });
+    double now = monotonic_seconds();
+    m_render_seconds += now - start;
+    if (!m_first_pass && m_refiner.complete_passes() > 0) m_first_pass = now - m_start;
 }
 
 // Mrays/s over the last interval, and the window's title.
@@ -367,22 +446,31 @@ void Preview::say(const std::string& message) {
     m_message_until = monotonic_seconds() + kMessageSeconds;
 }
 
+// Where P's files go: beside --screenshot, or <scene>-preview in the current directory.
+std::filesystem::path Preview::shot_base() const {
+    namespace fs = std::filesystem;
+    return m_options.screenshot.empty()
+               ? fs::path(fs::path(m_options.scene).stem().string() + "-preview")
+               : fs::path(m_options.screenshot).replace_extension();
+}
+
 // P: the image shown so far as EXR and PNG, beside --screenshot or as <scene>-preview-N.
 void Preview::screenshot() {
-    namespace fs = std::filesystem;
-    fs::path base = m_options.screenshot.empty()
-                        ? fs::path(fs::path(m_options.scene).stem().string() + "-preview")
-                        : fs::path(m_options.screenshot).replace_extension();
-    std::string stem = base.string() + "-" + std::to_string(++m_shots);
-    write(stem + ".exr");
-    write(stem + ".png");
+    std::string stem = shot_base().string() + "-" + std::to_string(++m_shots);
+    write(stem + ".exr", true);
+    write(stem + ".png", true);
     say("saved " + stem + ".exr and " + stem + ".png");
 }
 
-void Preview::write(const std::string& path) const {
+// The image shown; a PNG with the overlay when it is on (an EXR keeps the film's values alone).
+void Preview::write(const std::string& path, bool with_overlay) {
     m_presenter.wait();
     uint32_t spp = 0;
     Image image = shown_image(*m_state.device, m_state.wavefront->film(), spp);
+    if (with_overlay && m_overlay && is_png(path)) {
+        refresh_overlay();
+        apply_overlay(image, m_overlay_pixels, m_exposure);
+    }
     ImageMetadata meta{spp, m_options.seed, version_string(), m_options.scene, m_sampling};
     write_image(path, image, meta, m_exposure);
 }
@@ -391,14 +479,29 @@ void Preview::write(const std::string& path) const {
 void Preview::finish() {
     m_presenter.wait();
     m_state.device->device().waitIdle();
-    if (!m_options.screenshot.empty()) write(m_options.screenshot);
-    if (m_options.out_given) write(m_options.out);
+    if (!m_options.screenshot.empty()) write(m_options.screenshot, true);
+    if (m_options.out_given) write(m_options.out, false);
     if (!m_options.quiet)
         std::cerr << "vkskel: preview closed after " << m_frames << " frames at "
                   << m_refiner.complete_passes() << " spp"
                   << (m_options.out_given ? "; wrote " + m_options.out : std::string()) << "\n";
     if (uint32_t messages = m_state.device->validation_messages())
         throw Error(std::to_string(messages) + " Vulkan validation messages");
+    if (!m_options.stats.empty()) write_stats_file();
+}
+
+// --stats as the headless render writes it, for the last view: its size, sampling and complete
+// passes; the rays and rendering seconds of the whole session.
+void Preview::write_stats_file() const {
+    RayCounts rays = m_state.wavefront->ray_counts();
+    rays.extension += m_rays_before.extension;
+    rays.shadow += m_rays_before.shadow;
+    RunStats stats =
+        render_stats(m_options, m_state, m_refiner.complete_passes(), rays, m_render_seconds);
+    stats.sampling = m_sampling;
+    stats.seconds.total = monotonic_seconds() - m_start;
+    stats.seconds.first_sample = m_first_pass;
+    write_stats(m_options.stats, stats);
 }
 
 }  // namespace

@@ -48,16 +48,49 @@ void FramePresenter::wait() const {
         throw Error("vkWaitForFences failed");
 }
 
-// Points the kernel at the film and (re)sizes the pixel and text buffers for it.
+void FramePresenter::set_overlay(const std::vector<shared::OverlayPixel>* overlay) {
+    wait();  // the frame in flight may read the old one
+    m_overlay_pixels = overlay ? overlay->size() : 0;
+    if (!overlay || overlay->empty()) return;
+    vk::DeviceSize bytes = overlay->size() * sizeof(shared::OverlayPixel);
+    if (m_overlay.size() < bytes) m_overlay = Buffer(m_device, bytes);
+    m_overlay.upload(m_device, overlay->data(), bytes);
+}
+
+std::vector<uint8_t> FramePresenter::shown_rgb(uint32_t& width, uint32_t& height) const {
+    wait();
+    width = m_shown_width, height = m_shown_height;
+    auto words = m_pixels.download<uint32_t>(m_device, size_t(width) * height);
+    std::vector<uint8_t> rgb(3 * words.size());
+    bool swap = (m_shown_flags & shared::PREVIEW_SWAP_RB) != 0u;
+    for (size_t i = 0; i < words.size(); ++i) {
+        uint8_t c[3] = {uint8_t(words[i]), uint8_t(words[i] >> 8), uint8_t(words[i] >> 16)};
+        rgb[3 * i] = c[swap ? 2 : 0];
+        rgb[3 * i + 1] = c[1];
+        rgb[3 * i + 2] = c[swap ? 0 : 2];
+    }
+    return rgb;
+}
+
+bool FramePresenter::overlay_fits(const Film& film) const {
+    return m_overlay_pixels != 0 && m_overlay_pixels == size_t(film.width()) * film.height();
+}
+
+// Points the kernel at the film and (re)sizes the pixel and text buffers for it; the overlay's
+// binding gets a buffer of one pixel until there is an overlay.
 void FramePresenter::bind(const Film& film, size_t text_uints) {
     vk::DeviceSize pixel_bytes = vk::DeviceSize(film.width()) * film.height() * sizeof(uint32_t);
     vk::DeviceSize text_bytes = text_uints * sizeof(uint32_t);
+    if (m_overlay.size() == 0) m_overlay = Buffer(m_device, sizeof(shared::OverlayPixel));
     bool resized = m_pixels.size() < pixel_bytes || m_text.size() < text_bytes;
-    if (!resized && m_bound_film == film.buffer().handle()) return;
+    if (!resized && m_bound_film == film.buffer().handle() && m_bound_overlay == m_overlay.handle())
+        return;
     if (m_pixels.size() < pixel_bytes) m_pixels = Buffer(m_device, pixel_bytes);
     if (m_text.size() < text_bytes) m_text = Buffer(m_device, text_bytes);
-    m_kernels.bind_buffers({film.buffer().handle(), m_pixels.handle(), m_text.handle()});
+    m_kernels.bind_buffers(
+        {film.buffer().handle(), m_pixels.handle(), m_text.handle(), m_overlay.handle()});
     m_bound_film = film.buffer().handle();
+    m_bound_overlay = m_overlay.handle();
 }
 
 FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& film,
@@ -66,6 +99,8 @@ FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& fil
     std::optional<uint32_t> index = swapchain.acquire(*m_acquired);
     if (!index) return Shown::recreate;
     bind(film, text.size());
+    m_shown_width = film.width(), m_shown_height = film.height();
+    m_shown_flags = swapchain.tone_flags();
     m_text.upload(m_device, text.data(), text.size() * sizeof(uint32_t));
 
     vk::CommandBuffer cmd = *m_commands[0];
@@ -93,7 +128,7 @@ void FramePresenter::record(vk::CommandBuffer cmd, const Swapchain& swapchain, u
     shared::PreviewPush push{};
     push.width = film.width();
     push.height = film.height();
-    push.flags = swapchain.tone_flags();
+    push.flags = swapchain.tone_flags() | (overlay_fits(film) ? shared::PREVIEW_OVERLAY : 0u);
     push.exposure = std::exp2(exposure_ev);
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, m_kernels.pipeline(KERNEL));
     cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(),

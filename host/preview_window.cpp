@@ -50,6 +50,19 @@ bool parse_size(const std::string& text, ScriptedInput& input) {
     return true;
 }
 
+// "drag=DXxDY": a left drag by (DX, DY) window pixels, each within +-4096.
+bool parse_drag(const std::string& text, ScriptedInput& input) {
+    int dx = 0, dy = 0;
+    char x = 0, end = 0;
+    if (text.rfind("drag=", 0) != 0) return false;
+    std::istringstream in(text.substr(5));
+    if (!(in >> dx >> x >> dy) || x != 'x' || (in >> end) || std::abs(dx) > 4096 ||
+        std::abs(dy) > 4096)
+        return false;
+    input.drag = glm::vec2(float(dx), float(dy));
+    return true;
+}
+
 }  // namespace
 
 void check_display() {
@@ -159,9 +172,13 @@ std::vector<ScriptedInput> parse_preview_keys(const std::string& spec) {
                         frame.find_first_not_of("0123456789") == std::string::npos;
         if (frame_ok) input.frame = uint32_t(std::stoul(frame));
         input.key = key_code(key);
-        if (!frame_ok || (input.key == 0 && !parse_size(key, input)))
+        input.capture = key == "capture";
+        bool event =
+            input.key != 0 || input.capture || parse_size(key, input) || parse_drag(key, input);
+        if (!frame_ok || !event)
             throw Error("--preview-keys: '" + item +
-                        "' is not FRAME:KEY (KEY a letter, a digit, plus, minus, esc or size=WxH)");
+                        "' is not FRAME:KEY (KEY a letter, a digit, plus, minus, esc, size=WxH, "
+                        "drag=DXxDY or capture)");
         script.push_back(input);
     }
     return script;

@@ -61,15 +61,18 @@ private:
     glm::dvec2 m_cursor{0.0};
 };
 
-// One scripted event of --preview-keys: a key (a GLFW key code) or a new window size,
-// before frame `frame`.
+// One scripted event of --preview-keys: a key (a GLFW key code), a new window size or a left
+// drag, before frame `frame`.
 struct ScriptedInput {
     uint32_t frame = 0;
-    int key = 0;                     // 0 for a resize
-    uint32_t width = 0, height = 0;  // the resize
+    int key = 0;                     // 0 for a resize or a drag
+    uint32_t width = 0, height = 0;  // the resize (0 for a drag)
+    glm::vec2 drag{0.0f};            // the drag, in window pixels
+    bool capture = false;            // save the frame as shown (a test's view of the window)
 };
 
-// Parses "FRAME:KEY,..." where KEY is a letter or digit, plus, minus, esc, or size=WxH.
+// Parses "FRAME:KEY,..." where KEY is a letter or digit, plus, minus, esc, size=WxH,
+// drag=DXxDY (a left drag that orbits the camera) or capture (the frame shown, as a PPM file).
 // Throws vkskel::Error naming the bad item.
 std::vector<ScriptedInput> parse_preview_keys(const std::string& spec);
 

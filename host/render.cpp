@@ -77,18 +77,6 @@ uint32_t render_samples(Wavefront& wavefront, const Options& options, const Rend
     return spp;
 }
 
-RunStats base_stats(const Options& options, const Device& device, const RenderSettings& settings) {
-    RunStats stats;
-    stats.version = version_string();
-    stats.device = DeviceStats{device.info().name, device.info().type};
-    stats.scene = options.scene;
-    stats.width = settings.width;
-    stats.height = settings.height;
-    stats.seed = options.seed;
-    stats.sampling = options.sampling;
-    return stats;
-}
-
 }  // namespace
 
 void install_interrupt_handler() { std::signal(SIGINT, on_interrupt); }
@@ -144,6 +132,33 @@ RenderState open_render(const Options& options, const std::vector<std::string>& 
     return state;
 }
 
+RunStats render_stats(const Options& options, const RenderState& state, uint32_t spp,
+                      RayCounts rays, double seconds_render) {
+    RunStats stats;
+    stats.version = version_string();
+    stats.device = DeviceStats{state.device->info().name, state.device->info().type};
+    stats.scene = options.scene;
+    stats.width = state.settings.width;
+    stats.height = state.settings.height;
+    stats.spp = spp;
+    stats.seed = options.seed;
+    stats.sampling = options.sampling;
+    stats.seconds.load = state.seconds_load;
+    stats.seconds.bvh = state.seconds_bvh;
+    stats.seconds.pipelines = state.seconds_pipelines;
+    stats.seconds.render = seconds_render;
+    if (const Guide* guide = state.guide.get()) {
+        stats.seconds.voxelize = guide->seconds_voxelize;
+        stats.seconds.skeleton = guide->seconds_skeleton;
+        stats.seconds.importance = guide->seconds_importance;
+        stats.skeleton = guide->stats;
+    }
+    stats.rays = rays;
+    stats.mrays_per_second =
+        double(rays.extension + rays.shadow) / std::max(seconds_render, 1e-9) * 1e-6;
+    return stats;
+}
+
 int run_render(const Options& options) {
     double start = monotonic_seconds();
     std::string out = output_path(options);
@@ -165,20 +180,9 @@ int run_render(const Options& options) {
     if (device.validation_messages() > 0)
         throw Error(std::to_string(device.validation_messages()) + " Vulkan validation messages");
     if (!options.stats.empty()) {
-        RunStats stats = base_stats(options, device, settings);
-        stats.spp = spp;
-        RayCounts rays = wavefront.ray_counts();
-        stats.rays = rays;
-        stats.seconds = {state.seconds_load, state.seconds_bvh, {}, {}, {}, state.seconds_pipelines,
-                         seconds_render, since(start), {}};
+        RunStats stats = render_stats(options, state, spp, wavefront.ray_counts(), seconds_render);
+        stats.seconds.total = since(start);
         stats.seconds.first_sample = first_sample_done - start;
-        if (const Guide* guide = state.guide.get()) {
-            stats.seconds.voxelize = guide->seconds_voxelize;
-            stats.seconds.skeleton = guide->seconds_skeleton;
-            stats.seconds.importance = guide->seconds_importance;
-            stats.skeleton = guide->stats;
-        }
-        stats.mrays_per_second = double(rays.extension + rays.shadow) / std::max(seconds_render, 1e-9) * 1e-6;
         write_stats(options.stats, stats);
     }
     if (g_interrupted) {

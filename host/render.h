@@ -7,6 +7,7 @@
 #include "host/cli.h"
 #include "host/device.h"
 #include "host/scene.h"
+#include "host/stats.h"
 #include "host/upload.h"
 #include "host/wavefront.h"
 
@@ -32,6 +33,11 @@ RenderState open_render(const Options& options, const std::vector<std::string>& 
 
 // The skeleton guidance that --sampling and the guide options ask for, seen from `camera`.
 GuideOptions guide_options(const Options& options, const Camera& camera);
+
+// The --stats object of the render `state` holds, after `spp` samples that took
+// `seconds_render` seconds and traced `rays`; the caller adds the total and first-sample seconds.
+RunStats render_stats(const Options& options, const RenderState& state, uint32_t spp,
+                      RayCounts rays, double seconds_render);
 
 // Renders as `options` say; returns the exit status (0, or 130 when interrupted). Throws
 // vkskel::Error (or vk::SystemError) for anything that stops the render.

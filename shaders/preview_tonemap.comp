@@ -1,8 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Preview: each pixel's mean (its radiance sum over its own sample count, so a pass in progress
-// shows no seam) -> exposure -> sRGB -> 8 bit, packed for the swapchain; the help text's band
-// is dimmed and its ink drawn white.
+// shows no seam) -> exposure -> sRGB -> 8 bit, packed for the swapchain; the skeleton overlay's
+// pixels replace the image's where the film's surface is not nearer; the help text's band is
+// dimmed and its ink drawn white.
 #include "shared/preview.h"
 #include "shared/wavefront.h"
 
@@ -13,6 +14,9 @@ layout(push_constant) uniform Push { PreviewPush pc; };
 layout(std430, binding = PREVIEW_BINDING_FILM) readonly buffer FilmBuffer { FilmPixel film[]; };
 layout(std430, binding = PREVIEW_BINDING_IMAGE) writeonly buffer ImageBuffer { uint image[]; };
 layout(std430, binding = PREVIEW_BINDING_TEXT) readonly buffer TextBuffer { uint text[]; };
+layout(std430, binding = PREVIEW_BINDING_OVERLAY) readonly buffer OverlayBuffer {
+    OverlayPixel overlay[];
+};
 
 // The sRGB transfer curve (IEC 61966-2-1), as host/output_png applies it.
 float srgb(float linear) {
@@ -26,6 +30,11 @@ void main() {
     vec4 sum = film[i].radiance;
     vec3 color = sum.w > 0.0f ? sum.rgb / sum.w : vec3(0.0f);
     color = clamp(color * pc.exposure, 0.0f, 1.0f);
+    // The overlay, depth-tested against the film's mean first-hit distance.
+    if ((pc.flags & PREVIEW_OVERLAY) != 0u) {
+        float depth = sum.w > 0.0f ? film[i].albedo.w / sum.w : 0.0f;
+        if (overlay_visible(overlay[i], depth)) color = overlay_color(overlay[i]);
+    }
     if ((pc.flags & PREVIEW_SRGB_CURVE) != 0u)
         color = vec3(srgb(color.r), srgb(color.g), srgb(color.b));
     // The text band over the top rows.

@@ -1,24 +1,32 @@
 // The windowed preview under Xvfb on lavapipe, validation layers on: a fixed number of frames
-// gives the headless render's image, scripted keys switch NEE and exposure and say what is not
-// there yet, a resize recreates the swapchain cleanly, and without a display --preview fails
-// with one line. The window tests skip, saying why, where Xvfb cannot start.
+// gives the headless render's image, scripted keys switch NEE and exposure, K draws the
+// skeleton overlay over the image (not into the film) and takes it away again, a resize
+// recreates the swapchain cleanly, --stats records the session, and without a display
+// --preview fails with one line. The window tests skip, saying why, where Xvfb cannot start.
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
 
 #include "host/output_exr.h"
+#include "host/preview_overlay.h"
+#include "host/preview_text.h"
+#include "support/gltf_writer.h"
 #include "support/run_vkskel.h"
 
 namespace vkskel::test {
@@ -136,6 +144,42 @@ bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
+using Rgb = std::array<unsigned char, 3>;
+
+Rgb pixel(const Png& png, size_t i) {
+    return {png.rgb[3 * i], png.rgb[3 * i + 1], png.rgb[3 * i + 2]};
+}
+
+// An OverlayPixel colour as 8-bit RGB (its channels are 0 or 255).
+Rgb rgb_of(uint32_t color) {
+    return {static_cast<unsigned char>(color & 0xffu),
+            static_cast<unsigned char>((color >> 8) & 0xffu),
+            static_cast<unsigned char>((color >> 16) & 0xffu)};
+}
+
+// Where `with` differs from `without`, the count of each colour `with` has there.
+std::map<Rgb, size_t> changed_colors(const Png& with, const Png& without) {
+    std::map<Rgb, size_t> colors;
+    if (with.rgb.size() != without.rgb.size()) return {{Rgb{1, 2, 3}, 1}};
+    for (size_t i = 0; i < with.rgb.size() / 3; ++i)
+        if (pixel(with, i) != pixel(without, i)) ++colors[pixel(with, i)];
+    return colors;
+}
+
+// The indices of the pixels of colour `color`.
+std::vector<size_t> pixels_of(const Png& png, Rgb color) {
+    std::vector<size_t> found;
+    for (size_t i = 0; i < png.rgb.size() / 3; ++i)
+        if (pixel(png, i) == color) found.push_back(i);
+    return found;
+}
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return {};
+    return nlohmann::json::parse(in, nullptr, false);
+}
+
 // A headless PNG of the Cornell box, 64 wide, with extra options (BRDF sampling unless they say).
 Png headless(const TempDir& dir, const std::string& name, const std::string& extra,
              const std::string& scene = cornell()) {
@@ -180,17 +224,13 @@ TEST_F(Preview, ScreenshotMatchesHeadlessRender) {
     EXPECT_GT(mean_abs_difference(shot, headless(dir, "head1.png", "--spp 1")), 2.0);
 }
 
-// N turns NEE off (the image is the --no-nee render's), + raises the exposure, K says that
-// the overlay is not there yet and changes nothing.
+// N turns NEE off (the image is the --no-nee render's), + raises the exposure.
 TEST_F(Preview, KeysSwitchNeeAndExposure) {
     TempDir dir;
-    RunResult run =
-        preview("--spp 2 --preview-frames 10 --preview-keys 0:n,1:k,2:plus --screenshot " +
-                dir.file("shot.png"));
+    RunResult run = preview("--spp 2 --preview-frames 10 --preview-keys 0:n,2:plus --screenshot " +
+                            dir.file("shot.png"));
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     EXPECT_TRUE(contains(run.stderr_text, "NEE off")) << run.stderr_text;
-    EXPECT_TRUE(contains(run.stderr_text, "skeleton overlay is not available yet"))
-        << run.stderr_text;
     Png shot = read_png(dir.file("shot.png"));
     EXPECT_LE(
         mean_abs_difference(shot, headless(dir, "off.png", "--spp 2 --no-nee --exposure 0.5")),
@@ -244,6 +284,194 @@ TEST_F(Preview, ResizeScreenshotKeyAndEscape) {
     EXPECT_EQ(read_exr(dir.file("shot.exr")).width, 96u);
     EXPECT_EQ(read_exr(dir.file("shot-1.exr")).width, 96u);
     EXPECT_EQ(read_png(dir.file("shot-1.png")).width, 96);
+}
+
+// K with mis: screenshots (P) before, with and after the overlay. With it, the PNG differs
+// from the one before only in pixels of the overlay's colours, the skeleton's and the light's
+// among them; the EXR (the film) does not differ at all; without it again the PNG is the one
+// before to the bit, and the headless render's image.
+TEST_F(Preview, OverlayKeyDrawsOverTheImageAndTakesItAway) {
+    TempDir dir;
+    RunResult run = preview(
+        "--sampling mis --spp 1 --preview-frames 32 --preview-keys "
+        "25:p,26:k,27:p,28:k,29:p --screenshot " +
+        dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    EXPECT_FALSE(contains(run.stderr_text, "validation")) << run.stderr_text;
+    EXPECT_TRUE(contains(run.stderr_text, "skeleton overlay on\n")) << run.stderr_text;
+    EXPECT_TRUE(contains(run.stderr_text, "skeleton overlay off")) << run.stderr_text;
+    ImageMetadata meta;
+    Image film_before = read_exr(dir.file("shot-1.exr"), &meta);
+    ASSERT_EQ(meta.spp, 1u) << "the first pass was not done by frame 25";
+    Png before = read_png(dir.file("shot-1.png")), with = read_png(dir.file("shot-2.png")),
+        after = read_png(dir.file("shot-3.png"));
+    ASSERT_FALSE(before.rgb.empty() || with.rgb.empty() || after.rgb.empty());
+
+    std::map<Rgb, size_t> changed = changed_colors(with, before);
+    Rgb skeleton = rgb_of(kOverlaySkeletonColor), light = rgb_of(overlay_light_color(0));
+    EXPECT_GT(changed[skeleton], 0u) << "no skeleton drawn";
+    EXPECT_GT(changed[light], 0u) << "no light drawn";
+    size_t total = 0;
+    for (const auto& [color, count] : changed) {
+        total += count;
+        EXPECT_TRUE(color == skeleton || color == light)
+            << count << " changed pixels of colour " << int(color[0]) << " " << int(color[1]) << " "
+            << int(color[2]);
+    }
+    EXPECT_GE(total, 9u);
+    EXPECT_LT(total, before.rgb.size() / 3 / 4) << "the overlay covers a quarter of the image";
+    EXPECT_EQ(read_exr(dir.file("shot-2.exr")).rgb, film_before.rgb) << "the film changed";
+
+    EXPECT_EQ(after.rgb, before.rgb) << "the overlay stayed";
+    EXPECT_EQ(read_png(dir.file("shot.png")).rgb, before.rgb);
+    EXPECT_LE(mean_abs_difference(before, headless(dir, "mis.png", "--spp 1 --sampling mis")), 0.5);
+}
+
+// The rows of an image from `first` on.
+Png rows_from(const Png& png, size_t first) {
+    Png rows = png;
+    rows.height = png.height - int(first);
+    rows.rgb.erase(rows.rgb.begin(), rows.rgb.begin() + long(3 * first * size_t(png.width)));
+    return rows;
+}
+
+// What the window shows (scripted captures of the kernel's output) has the overlay exactly
+// where the screenshots have it, in the same colours, below the text band (the window is tall
+// enough for the Cornell box's skeleton node to be there).
+TEST_F(Preview, OverlayOnScreenIsTheScreenshots) {
+    TempDir dir;
+    const uint32_t width = 128;
+    RunResult run =
+        run_vkskel("--scene " + cornell() +
+                   " --preview --width 128 --height 240 --seed 7 --sampling mis --spp 1 "
+                   "--preview-frames 30 --preview-keys "
+                   "0:k,25:p,25:capture,26:k,27:p,27:capture --screenshot " +
+                   dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    Png shot_on = read_png(dir.file("shot-1.png")), shot_off = read_png(dir.file("shot-2.png"));
+    Png window_on = read_png(dir.file("shot-window-1.ppm"));
+    Png window_off = read_png(dir.file("shot-window-2.ppm"));
+    ASSERT_EQ(window_on.width, int(width));
+    ASSERT_EQ(window_off.rgb.size(), shot_on.rgb.size());
+    size_t band = (text_band_capacity(width, uint32_t(shot_on.height)) - 1) / width;
+    size_t overlay = 0;
+    for (size_t i = band * width; i < shot_on.rgb.size() / 3; ++i) {
+        bool in_shot = pixel(shot_on, i) != pixel(shot_off, i);
+        bool on_screen = pixel(window_on, i) != pixel(window_off, i);
+        ASSERT_EQ(on_screen, in_shot) << "pixel " << i % width << ", " << i / width;
+        if (!in_shot) continue;
+        ASSERT_EQ(pixel(window_on, i), pixel(shot_on, i)) << "pixel " << i % width;
+        ++overlay;
+    }
+    EXPECT_GT(overlay, 0u) << "no overlay below the text band";
+    EXPECT_LE(mean_abs_difference(rows_from(window_off, band), rows_from(shot_off, band)), 0.5)
+        << "the window is not the film";
+}
+
+// The overlay follows the camera: after an orbit (a scripted drag) it is drawn elsewhere.
+TEST_F(Preview, OverlayMovesWithTheCamera) {
+    TempDir dir;
+    RunResult run = preview(
+        "--sampling mis --spp 1 --preview-frames 60 --preview-keys "
+        "0:k,25:p,26:drag=-60x0,55:p --screenshot " +
+        dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    ImageMetadata meta;
+    read_exr(dir.file("shot-2.exr"), &meta);
+    ASSERT_EQ(meta.spp, 1u) << "the first pass after the orbit was not done by frame 55";
+    Rgb skeleton = rgb_of(kOverlaySkeletonColor);
+    std::vector<size_t> before = pixels_of(read_png(dir.file("shot-1.png")), skeleton);
+    std::vector<size_t> after = pixels_of(read_png(dir.file("shot-2.png")), skeleton);
+    EXPECT_FALSE(before.empty());
+    EXPECT_FALSE(after.empty());
+    EXPECT_NE(before, after);
+}
+
+// The preview builds the skeleton whatever --sampling says (keys 2 and 3 switch to it), so
+// with brdf sampling K shows it too, and says that this sampling does not use it.
+TEST_F(Preview, OverlayWithBrdfSamplingShowsTheSkeleton) {
+    TempDir dir;
+    RunResult run = preview("--spp 1 --preview-frames 30 --preview-keys 0:k,25:p --screenshot " +
+                            dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    EXPECT_TRUE(contains(run.stderr_text, "skeleton overlay on (brdf sampling does not use it)"))
+        << run.stderr_text;
+    EXPECT_FALSE(
+        pixels_of(read_png(dir.file("shot-1.png")), rgb_of(kOverlaySkeletonColor)).empty());
+}
+
+// A closed room around a floating ball, lit from the ceiling: the void is a shell whose thin
+// complex is a closed surface, so the skeleton graph has no node at all.
+TestScene shell_scene() {
+    TestScene scene;
+    int grey = scene.material({});
+    TestMaterial lamp;
+    lamp.base_color = glm::vec3(0.0f);
+    lamp.emission = glm::vec3(1.0f);
+    int light = scene.material(lamp);
+    scene.sphere(grey, glm::vec3(0.0f), 2.0f, 12, true);
+    scene.sphere(grey, glm::vec3(0.0f), 0.6f, 12, false);
+    float y = 1.7f, h = 0.3f;  // facing down
+    scene.quad(light, {-h, y, -h}, {h, y, -h}, {h, y, h}, {-h, y, h});
+    TestCamera camera;
+    camera.position = glm::vec3(0.0f, 0.0f, 1.5f);
+    camera.target = glm::vec3(0.0f);
+    camera.yfov = 1.2f;
+    scene.camera(camera);
+    return scene;
+}
+
+// Without a skeleton graph K says that there is no overlay and draws nothing.
+TEST_F(Preview, OverlayNotAvailableWithoutASkeleton) {
+    TempDir dir;
+    shell_scene().write(dir.file("shell.gltf"));
+    RunResult run = run_vkskel("--scene " + dir.file("shell.gltf") +
+                               " --preview --width 48 --spp 1 --voxels 32 --preview-frames 30 "
+                               "--preview-keys 24:p,25:k,26:p --screenshot " +
+                               dir.file("shot.png") + " --stats " + dir.file("s.json"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    ASSERT_EQ(read_json(dir.file("s.json"))["skeleton"]["nodes"], 0) << "the scene has a graph";
+    EXPECT_TRUE(contains(run.stderr_text, "skeleton overlay: not available")) << run.stderr_text;
+    EXPECT_EQ(read_png(dir.file("shot-2.png")).rgb, read_png(dir.file("shot-1.png")).rgb);
+}
+
+// --stats in the preview: the headless render's keys, for the last view (1 switches mis to
+// brdf here), with the rays of the whole session: exactly those of the two headless renders.
+TEST_F(Preview, StatsRecordTheSession) {
+    TempDir dir;
+    RunResult run = preview(
+        "--sampling mis --spp 1 --preview-frames 50 --preview-keys 25:1 "
+        "--stats " +
+        dir.file("s.json"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    nlohmann::json stats = read_json(dir.file("s.json"));
+    ASSERT_TRUE(stats.is_object()) << "no valid JSON";
+    for (const char* key : {"version", "device", "scene", "width", "height", "spp", "seed",
+                            "sampling", "seconds", "rays", "mrays_per_second", "skeleton"})
+        EXPECT_TRUE(stats.contains(key)) << key;
+    for (const char* key :
+         {"load", "bvh", "voxelize", "skeleton", "importance", "pipelines", "render", "total"})
+        EXPECT_TRUE(stats["seconds"].contains(key)) << key;
+    EXPECT_TRUE(stats["device"].contains("name") && stats["device"].contains("type"));
+    EXPECT_EQ(stats["width"], 64);
+    EXPECT_EQ(stats["height"], 64);
+    EXPECT_EQ(stats["spp"], 1);
+    EXPECT_EQ(stats["seed"], 7);
+    EXPECT_EQ(stats["sampling"], "brdf");
+    EXPECT_GT(stats["mrays_per_second"].get<double>(), 0.0);
+    EXPECT_GT(stats["skeleton"]["nodes"].get<int>(), 0);
+
+    uint64_t extension = 0, shadow = 0;
+    for (const char* sampling : {"mis", "brdf"}) {
+        std::string file = dir.file(std::string(sampling) + ".json");
+        headless(dir, std::string(sampling) + ".png",
+                 "--spp 1 --sampling " + std::string(sampling) + " --stats " + file);
+        nlohmann::json one = read_json(file);
+        extension += one["rays"]["extension"].get<uint64_t>();
+        shadow += one["rays"]["shadow"].get<uint64_t>();
+    }
+    EXPECT_EQ(stats["rays"]["extension"].get<uint64_t>(), extension);
+    EXPECT_EQ(stats["rays"]["shadow"].get<uint64_t>(), shadow);
 }
 
 // No display at all: one line naming the problem, non-zero; a headless render still works.
