@@ -276,6 +276,13 @@ size_t accessor_count(const tinygltf::Model& model, int index, const std::string
     return model.accessors[size_t(index)].count;
 }
 
+// A bufferView's bytes (images in a GLB's BIN chunk).
+std::span<const unsigned char> buffer_view(const tinygltf::Model& model, int index,
+                                           const std::string& what) {
+    const ViewBytes view = view_bytes(model, index, what);
+    return {view.data, view.length};
+}
+
 // Floats for vertex attributes.
 std::vector<float> read_floats(const tinygltf::Model& model, int index, int components,
                                const std::string& what, MemoryBudget& budget) {

@@ -4,6 +4,7 @@
 // byte is read, and every size against a MemoryBudget before anything is allocated. Problems
 // throw vkskel::Error without the file name (load_scene adds it).
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,12 +18,18 @@ public:
     explicit MemoryBudget(uint64_t limit) : m_limit(limit) {}
     // Accounts count x size bytes for `what`; throws Error when the sum would pass the limit.
     void take(uint64_t count, uint64_t size, const std::string& what);
+    // Gives back `bytes` taken for a temporary that has been freed.
+    void release(uint64_t bytes) { m_used -= bytes < m_used ? bytes : m_used; }
     uint64_t used() const { return m_used; }
 
 private:
     uint64_t m_limit;
     uint64_t m_used = 0;
 };
+
+// The bytes of bufferView `index` after checking that it exists and lies inside its buffer.
+std::span<const unsigned char> buffer_view(const tinygltf::Model& model, int index,
+                                           const std::string& what);
 
 // The element count of accessor `index` after checking that it exists.
 size_t accessor_count(const tinygltf::Model& model, int index, const std::string& what);

@@ -106,8 +106,10 @@ struct Scene {
     std::vector<glm::vec3> normals;    // per vertex, world space, unit (flat when absent)
     std::vector<glm::vec2> uvs;        // per vertex: TEXCOORD_0 (0 when absent)
     std::vector<glm::vec2> uvs1;       // per vertex: TEXCOORD_1 (0 when absent)
-    // Per vertex, world space: xyz unit tangent, w = bitangent sign (+1 or -1); from TANGENT, or
-    // generated from the uv set of the normal texture where a material has one, else (1,0,0,1).
+    // Per vertex, world space: xyz unit tangent (along +u, orthogonal to the normal), w = bitangent
+    // sign (+1 or -1): bitangent = w * cross(normal, xyz), pointing along -v (up the image). From
+    // TANGENT, or generated from the uv set of the material's normal texture, else any unit
+    // tangent orthogonal to the normal with w = +1 (host/scene_tangents.h).
     std::vector<glm::vec4> tangents;
     std::vector<uint32_t> material_ids;  // per triangle
     std::vector<uint32_t> primitive_ids; // per triangle: the glTF primitive instance it came from

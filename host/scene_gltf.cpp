@@ -23,6 +23,10 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "host/gltf_accessor.h"
+#include "host/gltf_images.h"
+#include "host/gltf_materials.h"
+#include "host/gltf_textures.h"
+#include "host/scene_tangents.h"
 
 namespace vkskel {
 namespace {
@@ -30,15 +34,20 @@ namespace {
 using gltf::MemoryBudget;
 
 // The extensions whose data the loader reads; a file may require these and no others.
-constexpr std::array<const char*, 4> kSupportedExtensions = {
-    "KHR_materials_emissive_strength", "KHR_materials_specular", "KHR_materials_ior",
-    "KHR_lights_punctual"};
+constexpr std::array<const char*, 7> kSupportedExtensions = {"KHR_materials_emissive_strength",
+                                                             "KHR_materials_specular",
+                                                             "KHR_materials_ior",
+                                                             "KHR_materials_transmission",
+                                                             "KHR_materials_volume",
+                                                             "KHR_texture_transform",
+                                                             "KHR_lights_punctual"};
 
 // JSON deeper than this is refused: tinygltf copies extras and extensions recursively.
 constexpr int kMaxJsonDepth = 256;
 
-// Bytes of the Scene per triangle: 3 x (position, normal, uv) and a material id.
-constexpr uint64_t kBytesPerTriangle = 3 * (12 + 12 + 8) + 4;
+// Bytes of the Scene per triangle: 3 x (position, normal, uv, uv1, tangent), material and
+// primitive ids.
+constexpr uint64_t kBytesPerTriangle = 3 * (12 + 12 + 8 + 8 + 16) + 4 + 4;
 
 // GLB container constants (glTF 2.0 spec, "Binary glTF Layout").
 constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
@@ -129,12 +138,6 @@ bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const st
     }
 }
 
-// Textures are a later issue: images are kept as references (uri, bufferView), not decoded.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
-    return true;
-}
-
 // Refuses JSON nested deeper than kMaxJsonDepth (a deep array would exhaust tinygltf's stack).
 void check_json_depth(const unsigned char* text, size_t size) {
     int depth = 0;
@@ -219,6 +222,12 @@ GlbJson check_glb(std::vector<unsigned char>& bytes) {
 
 // ---- Parsing ------------------------------------------------------------------------------------
 
+// The folder that relative URIs start from.
+std::string base_directory(const std::string& path) {
+    const std::string base = std::filesystem::path(path).parent_path().string();
+    return base.empty() ? "." : base;
+}
+
 // Runs tinygltf on validated bytes (GLB or JSON text) with the loader's file callbacks.
 tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path,
                       const LoadOptions& options, const Warner& warn) {
@@ -235,9 +244,8 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
     uint64_t limit = options.max_bytes;
     loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_whole_file,
                            &tinygltf::WriteWholeFile, &limit});
-    loader.SetImageLoader(&skip_image, nullptr);
-    std::string base = std::filesystem::path(path).parent_path().string();
-    if (base.empty()) base = ".";
+    loader.SetImageLoader(&gltf::keep_encoded_image, nullptr);
+    const std::string base = base_directory(path);
     tinygltf::Model model;
     std::string err, warnings;
     const unsigned int size = unsigned(bytes.size());
@@ -245,11 +253,15 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
         glb ? loader.LoadBinaryFromMemory(&model, &err, &warnings, bytes.data(), size, base)
             : loader.LoadASCIIFromString(&model, &err, &warnings,
                                          reinterpret_cast<const char*>(bytes.data()), size, base);
+    if (!ok && err.find("Failed to decode 'uri' for image[") != std::string::npos)
+        throw Error("an image's data: URI cannot be decoded (" + one_line(err) + ")");
     if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
         throw Error("a buffer's data: URI does not decode to its byteLength (" + one_line(err) +
                     ")");
     // tinygltf also reports problems it works around (a malformed factor ignored): refuse those.
     if (!ok || !err.empty()) throw Error(one_line(err));
+    // Unreadable external images are reported when a texture uses them (ImageCache).
+    warnings = gltf::without_image_file_warnings(warnings);
     if (!warnings.empty()) warn(one_line(warnings));
     if (model.asset.version.rfind("2.", 0) != 0)
         throw Error("unsupported glTF version '" + model.asset.version + "'");
@@ -286,97 +298,6 @@ void warn_unknown_extensions(const tinygltf::Model& model, const Warner& warn) {
     }
     for (const std::string& name : names)
         if (!supported(name)) warn("ignoring unsupported optional extension " + name);
-}
-
-// ---- Materials ----------------------------------------------------------------------------------
-
-// Reads material factors, refusing malformed ones and clamping out-of-range ones (noted).
-class MaterialReader {
-public:
-    MaterialReader(const tinygltf::Material& source, size_t index)
-        : m_name(source.name.empty() ? "material " + std::to_string(index)
-                                     : "material '" + source.name + "'") {}
-
-    // A finite number from the file; `clamp` limits it to [lo, hi] and notes when it did.
-    float number(double value, const char* what, double lo, double hi) {
-        if (!std::isfinite(value)) throw Error(m_name + ": " + what + " is not a finite number");
-        if (value < lo || value > hi) m_clamped.insert(what);
-        return float(std::clamp(value, lo, hi));
-    }
-
-    // A vector of `n` numbers (the first three go to the result).
-    glm::vec3 vector(const std::vector<double>& values, size_t n, const char* what, double lo,
-                     double hi) {
-        if (values.size() != n)
-            throw Error(m_name + ": " + what + " must have " + std::to_string(n) + " numbers");
-        return {number(values[0], what, lo, hi), number(values[1], what, lo, hi),
-                number(values[2], what, lo, hi)};
-    }
-
-    // An optional number inside an extension object.
-    float field(const tinygltf::Value& object, const char* key, float fallback, double lo,
-                double hi) {
-        if (!object.Has(key)) return fallback;
-        const tinygltf::Value& value = object.Get(key);
-        if (!value.IsNumber()) throw Error(m_name + ": " + key + " is not a number");
-        return number(value.GetNumberAsDouble(), key, lo, hi);
-    }
-
-    // An optional 3-vector inside an extension object.
-    glm::vec3 field3(const tinygltf::Value& object, const char* key, glm::vec3 fallback, double lo,
-                     double hi) {
-        if (!object.Has(key)) return fallback;
-        const tinygltf::Value& value = object.Get(key);
-        std::vector<double> numbers;
-        for (size_t i = 0; value.IsArray() && i < value.ArrayLen(); ++i) {
-            if (!value.Get(int(i)).IsNumber()) throw Error(m_name + ": " + key + " is not numbers");
-            numbers.push_back(value.Get(int(i)).GetNumberAsDouble());
-        }
-        return vector(numbers, 3, key, lo, hi);
-    }
-
-    // The extension object `name`, or an empty object when absent; refuses a non-object.
-    const tinygltf::Value& extension(const tinygltf::Material& source, const char* name) {
-        static const tinygltf::Value empty{tinygltf::Value::Object()};
-        const auto found = source.extensions.find(name);
-        if (found == source.extensions.end()) return empty;
-        if (!found->second.IsObject()) throw Error(m_name + ": " + name + " is not an object");
-        return found->second;
-    }
-
-    const std::string& name() const { return m_name; }
-    const std::set<std::string>& clamped() const { return m_clamped; }
-
-private:
-    std::string m_name;
-    std::set<std::string> m_clamped;
-};
-
-// One glTF material as vkskel's Material (DESIGN.md §3).
-Material convert_material(const tinygltf::Material& source, size_t index, const Warner& warn) {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    MaterialReader read(source, index);
-    Material m;
-    m.name = source.name.empty() ? "material " + std::to_string(index) : source.name;
-    const auto& pbr = source.pbrMetallicRoughness;
-    m.base_color = read.vector(pbr.baseColorFactor, 4, "baseColorFactor", 0.0, 1.0);
-    m.alpha = read.number(pbr.baseColorFactor[3], "baseColorFactor", 0.0, 1.0);
-    m.metallic = read.number(pbr.metallicFactor, "metallicFactor", 0.0, 1.0);
-    m.roughness = read.number(pbr.roughnessFactor, "roughnessFactor", 0.0, 1.0);
-    const glm::vec3 emissive = read.vector(source.emissiveFactor, 3, "emissiveFactor", 0.0, kInf);
-    const auto& strength = read.extension(source, "KHR_materials_emissive_strength");
-    m.emission = emissive * read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf);
-    const auto& specular = read.extension(source, "KHR_materials_specular");
-    m.specular = read.field(specular, "specularFactor", 1.0f, 0.0, 1.0);
-    m.specular_color = read.field3(specular, "specularColorFactor", glm::vec3(1.0f), 0.0, kInf);
-    m.ior = read.field(read.extension(source, "KHR_materials_ior"), "ior", 1.5f, 1.0, kInf);
-    m.double_sided = source.doubleSided;
-    if (!read.clamped().empty()) {
-        std::string list;
-        for (const std::string& what : read.clamped()) list += (list.empty() ? "" : ", ") + what;
-        warn(read.name() + ": out-of-range " + list + " clamped");
-    }
-    return m;
 }
 
 // ---- Node hierarchy -----------------------------------------------------------------------------
@@ -535,16 +456,19 @@ std::vector<Instance> instances(const tinygltf::Model& model, const std::vector<
 // A decoded triangle primitive in its mesh's local space.
 struct Primitive {
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;  // empty: flat normals
-    std::vector<glm::vec2> uvs;      // empty: zeros
-    std::vector<uint32_t> corners;   // 3 per triangle, counter-clockwise, into positions
+    std::vector<glm::vec3> normals;   // empty: flat normals
+    std::vector<glm::vec2> uvs;       // TEXCOORD_0; empty: zeros
+    std::vector<glm::vec2> uvs1;      // TEXCOORD_1; empty: zeros
+    std::vector<glm::vec4> tangents;  // TANGENT or generated; empty or w = 0: any tangent
+    std::vector<uint32_t> corners;    // 3 per triangle, counter-clockwise, into positions
     uint32_t material = 0;
 };
 
-// Primitives skipped while decoding, for the warnings.
+// Primitives skipped or simplified while decoding, for the warnings.
 struct SkipCounts {
     size_t points_lines = 0;
     size_t no_position = 0;
+    size_t morph_targets = 0;  // primitives whose targets are not applied
 };
 
 // Vertex attributes as glm vectors (the accessor reader returns flat floats).
@@ -613,11 +537,50 @@ std::vector<float> optional_attribute(const tinygltf::Model& model, int accessor
     return gltf::read_floats(model, accessor, components, what, budget);
 }
 
+// A TEXCOORD_n attribute; non-finite coordinates become 0.
+std::vector<glm::vec2> uv_attribute(const tinygltf::Model& model, const tinygltf::Primitive& p,
+                                    const char* name, size_t vertices, const std::string& what,
+                                    MemoryBudget& budget) {
+    std::vector<glm::vec2> uvs = as_vectors<glm::vec2>(
+        optional_attribute(model, attribute(p, name), 2, vertices, what + " " + name, budget));
+    for (glm::vec2& uv : uvs)
+        if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
+    return uvs;
+}
+
+// The TANGENT attribute, w reduced to its sign; non-finite ones become "none" (w = 0).
+std::vector<glm::vec4> tangent_attribute(const tinygltf::Model& model, const tinygltf::Primitive& p,
+                                         size_t vertices, const std::string& what,
+                                         MemoryBudget& budget) {
+    std::vector<glm::vec4> tangents = as_vectors<glm::vec4>(
+        optional_attribute(model, attribute(p, "TANGENT"), 4, vertices, what + " TANGENT", budget));
+    for (glm::vec4& t : tangents) {
+        const bool finite = std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.z);
+        t = finite ? glm::vec4(glm::vec3(t), t.w < 0.0f ? -1.0f : 1.0f) : glm::vec4(0.0f);
+    }
+    return tangents;
+}
+
+// Tangents from the uv set of the material's normal texture; none without a normal texture.
+std::vector<glm::vec4> generated_tangents(const Primitive& p,
+                                          const std::vector<Material>& materials,
+                                          MemoryBudget& budget) {
+    if (p.material >= materials.size() || !materials[p.material].normal_texture.present())
+        return {};
+    const std::vector<glm::vec2>& uvs =
+        materials[p.material].normal_texture.texcoord == 1 ? p.uvs1 : p.uvs;
+    if (uvs.empty()) return {};
+    // The tangents and three accumulators of doubles per vertex.
+    budget.take(p.positions.size(), 16 + 3 * 24, "generated tangents");
+    return generate_tangents(p.positions, p.normals, uvs, p.corners);
+}
+
 // Decodes one primitive; nullopt for the skipped kinds (points, lines, no POSITION).
 std::optional<Primitive> decode_primitive(const tinygltf::Model& model,
                                           const tinygltf::Primitive& p, const std::string& what,
-                                          uint32_t default_material, SkipCounts& skipped,
-                                          MemoryBudget& budget) {
+                                          const std::vector<Material>& materials,
+                                          SkipCounts& skipped, MemoryBudget& budget) {
+    const uint32_t default_material = uint32_t(materials.size());
     const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
     if (mode > TINYGLTF_MODE_TRIANGLE_FAN)
         throw Error(what + " has an invalid mode " + std::to_string(mode));
@@ -639,18 +602,19 @@ std::optional<Primitive> decode_primitive(const tinygltf::Model& model,
                         std::to_string(i) + " is not finite");
     out.normals = as_vectors<glm::vec3>(
         optional_attribute(model, attribute(p, "NORMAL"), 3, vertices, what + " NORMAL", budget));
-    out.uvs = as_vectors<glm::vec2>(optional_attribute(model, attribute(p, "TEXCOORD_0"), 2,
-                                                       vertices, what + " TEXCOORD_0", budget));
-    for (glm::vec2& uv : out.uvs)
-        if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
+    out.uvs = uv_attribute(model, p, "TEXCOORD_0", vertices, what, budget);
+    out.uvs1 = uv_attribute(model, p, "TEXCOORD_1", vertices, what, budget);
     out.corners =
         triangle_corners(mode, vertex_list(model, p, vertices, what, budget), what, budget);
+    out.tangents = tangent_attribute(model, p, vertices, what, budget);
+    if (out.tangents.empty()) out.tangents = generated_tangents(out, materials, budget);
+    if (!p.targets.empty()) ++skipped.morph_targets;
     return out;
 }
 
 // All triangle primitives of mesh `index`.
 std::vector<Primitive> decode_mesh(const tinygltf::Model& model, size_t index,
-                                   uint32_t default_material, SkipCounts& skipped,
+                                   const std::vector<Material>& materials, SkipCounts& skipped,
                                    MemoryBudget& budget) {
     std::vector<Primitive> out;
     const auto& primitives = model.meshes[index].primitives;
@@ -658,7 +622,7 @@ std::vector<Primitive> decode_mesh(const tinygltf::Model& model, size_t index,
         const std::string what =
             "mesh " + std::to_string(index) + " primitive " + std::to_string(i);
         if (auto primitive =
-                decode_primitive(model, primitives[i], what, default_material, skipped, budget))
+                decode_primitive(model, primitives[i], what, materials, skipped, budget))
             out.push_back(std::move(*primitive));
     }
     return out;
@@ -680,7 +644,7 @@ glm::vec3 vertex_normal(const std::vector<glm::vec3>& normals, uint32_t v,
 }
 
 // Appends one primitive under `world` to the soup: winding kept front-facing when the
-// transform mirrors, degenerate triangles skipped and counted.
+// transform mirrors (tangent signs follow), degenerate triangles skipped and counted.
 void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene) {
     const glm::dmat3 linear(world);
     const bool mirrored = glm::determinant(linear) < 0.0;
@@ -707,9 +671,13 @@ void emit(const Primitive& p, const glm::dmat4& world, size_t node, Scene& scene
         }
         const glm::vec3 flat(cross / area2);
         for (uint32_t k : v) {
+            const glm::vec3 normal = vertex_normal(p.normals, k, normal_matrix, flat);
+            const glm::vec4 tangent = p.tangents.empty() ? glm::vec4(0.0f) : p.tangents[k];
             scene.positions.push_back(positions[k]);
-            scene.normals.push_back(vertex_normal(p.normals, k, normal_matrix, flat));
+            scene.normals.push_back(normal);
             scene.uvs.push_back(p.uvs.empty() ? glm::vec2(0.0f) : p.uvs[k]);
+            scene.uvs1.push_back(p.uvs1.empty() ? glm::vec2(0.0f) : p.uvs1[k]);
+            scene.tangents.push_back(world_tangent(tangent, linear, mirrored, normal));
             scene.bounds.extend(positions[k]);
         }
         scene.material_ids.push_back(p.material);
@@ -846,8 +814,9 @@ struct DecodedMeshes {
 
 // Decodes the meshes the instances use, once each, and sizes the soup before filling it.
 DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
-                                 const std::vector<Instance>& instances, uint32_t default_material,
-                                 SkipCounts& skipped, MemoryBudget& budget) {
+                                 const std::vector<Instance>& instances,
+                                 const std::vector<Material>& materials, SkipCounts& skipped,
+                                 MemoryBudget& budget) {
     std::vector<std::vector<Primitive>> meshes(model.meshes.size());
     std::vector<bool> decoded(model.meshes.size(), false);
     uint64_t triangles = 0;
@@ -855,8 +824,7 @@ DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
         const int mesh = model.nodes[instance.node].mesh;
         if (mesh < 0) continue;
         if (!decoded[size_t(mesh)])
-            meshes[size_t(mesh)] =
-                decode_mesh(model, size_t(mesh), default_material, skipped, budget);
+            meshes[size_t(mesh)] = decode_mesh(model, size_t(mesh), materials, skipped, budget);
         decoded[size_t(mesh)] = true;
         for (const Primitive& p : meshes[size_t(mesh)]) triangles += p.corners.size() / 3;
     }
@@ -865,43 +833,89 @@ DecodedMeshes decode_used_meshes(const tinygltf::Model& model,
     return {std::move(meshes), size_t(triangles)};
 }
 
-// Builds the scene from a validated model.
-Scene assemble(const tinygltf::Model& model, const std::string& path, const Warner& warn,
-               MemoryBudget& budget) {
-    Scene scene;
-    scene.path = path;
-    for (size_t i = 0; i < model.materials.size(); ++i)
-        scene.materials.push_back(convert_material(model.materials[i], i, warn));
-    const uint32_t default_material = uint32_t(scene.materials.size());
-    const std::vector<Instance> all = instances(model, scene_roots(model, node_parents(model)));
-    SkipCounts skipped;
-    const auto [meshes, triangles] =
-        decode_used_meshes(model, all, default_material, skipped, budget);
+// The materials with their textures; images decoded as textures use them, into scene.images.
+std::vector<Material> load_materials(const tinygltf::Model& model, const std::string& path,
+                                     const LoadOptions& options, const Warner& warn,
+                                     MemoryBudget& budget, Scene& scene) {
+    const uint64_t limit = options.max_bytes;
+    gltf::ImageCache images(
+        model, base_directory(path),
+        [limit](const std::string& file) { return read_file(file, limit); }, budget, scene.images);
+    const gltf::Warn warn_line = [&warn](const std::string& line) { warn(line); };
+    gltf::TextureReader textures(model, images, warn_line);
+    return gltf::convert_materials(model, textures, warn_line);
+}
+
+// Room for `triangles` in the soup.
+void reserve(Scene& scene, size_t triangles) {
     scene.positions.reserve(3 * triangles);
     scene.normals.reserve(3 * triangles);
     scene.uvs.reserve(3 * triangles);
+    scene.uvs1.reserve(3 * triangles);
+    scene.tangents.reserve(3 * triangles);
     scene.material_ids.reserve(triangles);
     scene.primitive_ids.reserve(triangles);
+}
+
+// What the loader left out or simplified, one line each.
+struct Omissions {
+    SkipCounts primitives;
     size_t orthographic = 0;
+    size_t skinned = 0;
+};
+
+// One warning per kind of omission.
+void warn_omissions(const Omissions& o, const Warner& warn) {
+    if (o.primitives.points_lines)
+        warn("skipped " + std::to_string(o.primitives.points_lines) +
+             " point or line primitive(s)");
+    if (o.primitives.no_position)
+        warn("skipped " + std::to_string(o.primitives.no_position) +
+             " primitive(s) without POSITION");
+    if (o.primitives.morph_targets)
+        warn(std::to_string(o.primitives.morph_targets) +
+             " primitive(s) have morph targets: not applied (loaded in their base shape)");
+    if (o.skinned)
+        warn(std::to_string(o.skinned) +
+             " skinned mesh node(s): skins not applied (loaded at their bind pose)");
+    if (o.orthographic)
+        warn("skipped " + std::to_string(o.orthographic) + " orthographic camera(s) (unsupported)");
+}
+
+// The spec's default material (every factor at its default).
+Material default_material_named(const std::string& name) {
+    Material m;
+    m.name = name;
+    return m;
+}
+
+// Builds the scene from a validated model.
+Scene assemble(const tinygltf::Model& model, const std::string& path, const LoadOptions& options,
+               const Warner& warn, MemoryBudget& budget) {
+    Scene scene;
+    scene.path = path;
+    scene.materials = load_materials(model, path, options, warn, budget, scene);
+    const uint32_t default_material = uint32_t(scene.materials.size());
+    const std::vector<Instance> all = instances(model, scene_roots(model, node_parents(model)));
+    Omissions omitted;
+    const auto [meshes, triangles] =
+        decode_used_meshes(model, all, scene.materials, omitted.primitives, budget);
+    reserve(scene, triangles);
     for (const Instance& instance : all) {
         const tinygltf::Node& node = model.nodes[instance.node];
         if (node.mesh >= 0)
             for (const Primitive& p : meshes[size_t(node.mesh)])
                 emit(p, instance.world, instance.node, scene);
-        if (node.camera >= 0 && !add_camera(model, instance, scene)) ++orthographic;
+        if (node.mesh >= 0 && node.skin >= 0) ++omitted.skinned;
+        if (node.camera >= 0 && !add_camera(model, instance, scene)) ++omitted.orthographic;
         if (const int light = node_light(model, instance.node); light >= 0)
             add_light(model, instance, light, scene);
     }
     if (std::find(scene.material_ids.begin(), scene.material_ids.end(), default_material) !=
             scene.material_ids.end() ||
         scene.materials.empty())
-        scene.materials.push_back(Material{.name = "default"});  // the spec's default material
-    if (skipped.points_lines)
-        warn("skipped " + std::to_string(skipped.points_lines) + " point or line primitive(s)");
-    if (skipped.no_position)
-        warn("skipped " + std::to_string(skipped.no_position) + " primitive(s) without POSITION");
-    if (orthographic)
-        warn("skipped " + std::to_string(orthographic) + " orthographic camera(s) (unsupported)");
+        scene.materials.push_back(default_material_named("default"));
+    warn_omissions(omitted, warn);
     return scene;
 }
 
@@ -936,8 +950,10 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
         bytes = {};
         for (const tinygltf::Buffer& buffer : model.buffers)
             budget.take(buffer.data.size(), 1, "buffer " + buffer.name);
+        for (const tinygltf::Image& image : model.images)
+            budget.take(image.image.size(), 1, "image " + image.name);
         validate_model(model, warn);
-        Scene scene = assemble(model, path, warn, budget);
+        Scene scene = assemble(model, path, options, warn, budget);
         check_scene(scene, warn);
         return scene;
     } catch (const Error& e) {
