@@ -3,8 +3,10 @@
 // c and the BRDF otherwise, and divides by the mixture pdf c p_guide + (1 - c) p_brdf. The same
 // direction_pdf enters the MIS weight against light sampling. With c = 0 it is the BRDF alone.
 //
-// Frame and directions as in brdf.h: local shading frame (normal +z), wo towards the viewer,
-// wi away from the surface. The guide axis is a unit vector in the same frame.
+// Frame and directions as in brdf.h: local shading frame (normal +z on wo's side), wo towards
+// the viewer, wi away from the surface, below it for transmission. The guide axis is a unit
+// vector in the same frame. The guide lives in the upper hemisphere: its density is zero below
+// the surface, where the BRDF alone samples the transmission.
 #ifndef VKSKEL_SHARED_DIRECTION_H
 #define VKSKEL_SHARED_DIRECTION_H
 
@@ -21,8 +23,8 @@ SHARED_BEGIN
 const uint GUIDE_MAX_LOBES = 4u;
 
 struct GuideLobe {
-    vec3 axis[GUIDE_MAX_LOBES];    // unit, local frame
-    float weight[GUIDE_MAX_LOBES]; // relative; the lobes' mixture weights are weight / total
+    vec3 axis[GUIDE_MAX_LOBES];     // unit, local frame
+    float weight[GUIDE_MAX_LOBES];  // relative; the lobes' mixture weights are weight / total
     uint count;
     float total;
     float exponent;
@@ -61,7 +63,9 @@ SHARED_INLINE GuideLobe guide_lobe(vec3 axis, float exponent, float c) {
     return g;
 }
 
-// One sampled direction: weight = f cos / pdf, pdf = direction_pdf(wo, wi); pdf = 0: none.
+// One sampled direction: weight = f |cos| / pdf, pdf = direction_pdf(wo, wi); pdf = 0: none.
+// A delta lobe's sample (is_delta): pdf = (1 - c) times the lobe's probability (brdf.h), the
+// weight divided by the same; never to be weighted against light sampling.
 struct DirectionSample {
     vec3 wi;
     vec3 weight;
@@ -70,11 +74,13 @@ struct DirectionSample {
 };
 
 // The probability of sampling the guide: c, or 0 when it has no lobe.
-SHARED_INLINE float guide_probability(GuideLobe g) { return g.count > 0u ? g.probability : 0.0f; }
+SHARED_INLINE float guide_probability(GuideLobe g) {
+    return g.count > 0u ? g.probability : 0.0f;
+}
 
-// The guide mixture's own density at wi (0 when unused).
+// The guide mixture's own density at wi (0 when unused), restricted to the upper hemisphere.
 SHARED_INLINE float guide_pdf(GuideLobe g, vec3 wi) {
-    if (guide_probability(g) <= 0.0f) return 0.0f;
+    if (guide_probability(g) <= 0.0f || wi.z <= 0.0f) return 0.0f;
     float pdf = 0.0f;
     for (uint i = 0u; i < g.count; ++i)
         pdf += g.weight[i] * power_cosine_around_pdf(g.axis[i], wi, g.exponent);
@@ -99,19 +105,20 @@ SHARED_INLINE float direction_pdf(Material m, vec3 wo, vec3 wi, GuideLobe g) {
 }
 
 // A direction from the guide lobe that `lobe_u` picks, (v.x, v.y) on it, weighted by the
-// mixture pdf; below the surface it keeps its pdf (the mixture did produce it) and gets weight 0.
+// mixture pdf; one below the surface is no sample (pdf 0), as the guide's density is zero there.
 SHARED_INLINE DirectionSample sample_guide_direction(Material m, vec3 wo, GuideLobe g, float lobe_u,
                                                      vec2 v) {
     DirectionSample s;
     s.wi = sample_power_cosine_around(g.axis[guide_choose_lobe(g, lobe_u)], g.exponent, v);
-    s.pdf = direction_pdf(m, wo, s.wi, g);
-    s.weight = s.pdf > 0.0f ? brdf_eval(m, wo, s.wi) * (max(s.wi.z, 0.0f) / s.pdf) : vec3(0.0f);
+    s.pdf = s.wi.z > 0.0f ? direction_pdf(m, wo, s.wi, g) : 0.0f;
+    s.weight = s.pdf > 0.0f ? brdf_eval(m, wo, s.wi) * (s.wi.z / s.pdf) : vec3(0.0f);
     s.is_delta = false;
     return s;
 }
 
 // A direction from the BRDF, reweighted from the BRDF's pdf to the mixture pdf
-// (f cos = weight_brdf pdf_brdf).
+// (f cos = weight_brdf pdf_brdf). A delta lobe is reached through the BRDF only, chosen with
+// probability (1 - c) times its own.
 SHARED_INLINE DirectionSample sample_brdf_direction(Material m, vec3 wo, GuideLobe g, vec3 u) {
     BrdfSample b = brdf_sample(m, wo, u);
     DirectionSample s;
@@ -120,8 +127,8 @@ SHARED_INLINE DirectionSample sample_brdf_direction(Material m, vec3 wo, GuideLo
     s.pdf = b.pdf;
     s.is_delta = b.is_delta;
     float c = guide_probability(g);
-    if (c > 0.0f && b.pdf > 0.0f && !b.is_delta) {
-        s.pdf = c * guide_pdf(g, b.wi) + (1.0f - c) * b.pdf;
+    if (c > 0.0f && b.pdf > 0.0f) {
+        s.pdf = b.is_delta ? (1.0f - c) * b.pdf : c * guide_pdf(g, b.wi) + (1.0f - c) * b.pdf;
         s.weight = b.weight * (b.pdf / s.pdf);
     }
     return s;

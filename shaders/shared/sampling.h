@@ -189,6 +189,57 @@ SHARED_INLINE vec3 reflect_about(vec3 wo, vec3 h) {
     return 2.0f * dot(wo, h) * h - wo;
 }
 
+// The mirror image of w through the surface plane (z negated).
+SHARED_INLINE vec3 mirror_z(vec3 w) {
+    return vec3(w.x, w.y, -w.z);
+}
+
+// The density of wi = mirror_z(reflect_about(wo, h)) for h from sample_ggx_vndf, restricted to
+// wi.z < 0: the reflection's density at the mirror image (a mirror keeps solid angle).
+SHARED_INLINE float ggx_mirrored_reflection_pdf(vec3 wo, vec3 wi, float alpha) {
+    return wi.z < 0.0f ? ggx_reflection_pdf(wo, mirror_z(wi), alpha) : 0.0f;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Refraction. eta = n_i / n_o is the index of refraction on wi's side over that on wo's side;
+// both directions point away from the surface, on opposite sides of the (micro)surface.
+
+// wo refracted through a surface of unit normal h (wo.h > 0) into wi, on the far side of h
+// (Snell: sin_o = eta sin_i, wi in wo's plane of incidence); false under total internal
+// reflection, where wi is left zero.
+SHARED_INLINE bool refract_about(vec3 wo, vec3 h, float eta, OUT(vec3) wi) {
+    wi = vec3(0.0f);
+    float cos_o = dot(wo, h);
+    float sin2_i = max(0.0f, 1.0f - cos_o * cos_o) / (eta * eta);
+    if (sin2_i >= 1.0f) return false;
+    float cos_i = sqrt(1.0f - sin2_i);
+    wi = (cos_o / eta - cos_i) * h - wo / eta;
+    return true;
+}
+
+// The microfacet normal that refracts wo into wi (Walter et al. 2007, the generalized half
+// vector): wo + eta wi normalized and turned to +z; zero where it is undefined (eta = 1, wi = -wo).
+// It refracts them only where wo.h > 0 > wi.h; the caller checks.
+SHARED_INLINE vec3 refraction_half_vector(vec3 wo, vec3 wi, float eta) {
+    vec3 h = wo + eta * wi;
+    float length2 = dot(h, h);
+    if (length2 <= 0.0f) return vec3(0.0f);
+    h *= inversesqrt(length2);
+    return h.z < 0.0f ? -h : h;
+}
+
+// The density of wi = refract_about(wo, h, eta) for h from sample_ggx_vndf, restricted to
+// wi.z < 0 (the refracted directions that stay above are rejected by the sampler):
+// D_wo(h) |dh/dwi| with the Jacobian of refraction eta^2 |wi.h| / (wo.h + eta wi.h)^2.
+SHARED_INLINE float ggx_refraction_pdf(vec3 wo, vec3 wi, float alpha, float eta) {
+    if (wo.z <= 0.0f || wi.z >= 0.0f) return 0.0f;
+    vec3 h = refraction_half_vector(wo, wi, eta);
+    float cos_o = dot(wo, h), cos_i = dot(wi, h);
+    if (cos_o <= 0.0f || cos_i >= 0.0f) return 0.0f;
+    float denominator = cos_o + eta * cos_i;
+    return ggx_vndf_pdf(wo, h, alpha) * eta * eta * -cos_i / (denominator * denominator);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Multiple importance sampling
 

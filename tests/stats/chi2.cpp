@@ -77,6 +77,20 @@ Quadrature composite_rule(double a, double b, int intervals, const Quadrature& b
     return q;
 }
 
+// The mass of the cell [corner, corner + size] by the composite rule.
+double cell_mass(const PointDensity& pdf, glm::dvec2 corner, glm::dvec2 size, int intervals,
+                 const Quadrature& base) {
+    Quadrature qx = composite_rule(corner.x, corner.x + size.x, intervals, base);
+    Quadrature qy = composite_rule(corner.y, corner.y + size.y, intervals, base);
+    double sum = 0.0;
+    for (std::size_t b = 0; b < qy.nodes.size(); ++b) {
+        for (std::size_t a = 0; a < qx.nodes.size(); ++a) {
+            sum += qx.weights[a] * qy.weights[b] * pdf({qx.nodes[a], qy.nodes[b]});
+        }
+    }
+    return sum;
+}
+
 // The cell of a point, or -1 outside the grid.
 int cell_index(const Grid2D& grid, glm::dvec2 p) {
     glm::dvec2 t = (p - grid.lo) / (grid.hi - grid.lo);
@@ -223,20 +237,20 @@ std::vector<double> integrate_cells(const PointDensity& pdf, const Grid2D& grid,
                                     const Chi2Options& options) {
     Quadrature base = gauss_legendre(options.quadrature_points);
     glm::dvec2 size = (grid.hi - grid.lo) / glm::dvec2(grid.nx, grid.ny);
+    int intervals = options.quadrature_intervals;
     std::vector<double> mass(std::size_t(grid.nx) * grid.ny, 0.0);
     for (int j = 0; j < grid.ny; ++j) {
-        double y0 = grid.lo.y + j * size.y;
-        Quadrature qy = composite_rule(y0, y0 + size.y, options.quadrature_intervals, base);
         for (int i = 0; i < grid.nx; ++i) {
-            double x0 = grid.lo.x + i * size.x;
-            Quadrature qx = composite_rule(x0, x0 + size.x, options.quadrature_intervals, base);
-            double sum = 0.0;
-            for (std::size_t b = 0; b < qy.nodes.size(); ++b) {
-                for (std::size_t a = 0; a < qx.nodes.size(); ++a) {
-                    sum += qx.weights[a] * qy.weights[b] * pdf({qx.nodes[a], qy.nodes[b]});
-                }
+            glm::dvec2 corner = grid.lo + glm::dvec2(i, j) * size;
+            double m = cell_mass(pdf, corner, size, intervals, base);
+            // Where doubling the intervals changes the mass, the rule has not converged.
+            if (options.refine_intervals > 0) {
+                double finer = cell_mass(pdf, corner, size, 2 * intervals, base);
+                m = std::abs(finer - m) > options.refine_tolerance
+                        ? cell_mass(pdf, corner, size, options.refine_intervals, base)
+                        : finer;
             }
-            mass[i + std::size_t(grid.nx) * j] = sum;
+            mass[i + std::size_t(grid.nx) * j] = m;
         }
     }
     return mass;

@@ -46,6 +46,10 @@ struct Chi2Options {
     int quadrature_intervals = 3;  // per cell and dimension (composite Gauss-Legendre)
     int quadrature_points = 5;     // Gauss-Legendre nodes per interval
     double mass_tolerance = 1e-3;  // a density integrating to more than 1 + this fails
+    // Adaptive quadrature for narrow lobes: a cell whose mass with twice the intervals differs
+    // by more than refine_tolerance is integrated again with refine_intervals (0: never).
+    int refine_intervals = 0;
+    double refine_tolerance = 1e-7;
 };
 
 struct Chi2Result {
@@ -77,7 +81,8 @@ double chi2_survival(double statistic, int dof);
 // The per-test significance that keeps the family-wise rate at `significance` (Šidák).
 double sidak_significance(double significance, int test_count);
 
-// The mass of every cell of the grid, integrating the density numerically.
+// The mass of every cell of the grid, integrating the density numerically (adaptively where
+// options.refine_intervals asks for it).
 std::vector<double> integrate_cells(const PointDensity& pdf, const Grid2D& grid,
                                     const Chi2Options& options);
 

@@ -29,6 +29,10 @@ Material make_material(vec3 base, float metallic, float roughness, float specula
     m.emission = vec4(0.0f);
     m.specular = vec4(specular_color, specular);
     m.params = vec4(metallic, roughness, ior, 0.0f);
+    m.transmission = vec4(0.0f);
+    m.attenuation = vec4(0.0f);
+    m.textures = uvec4(INVALID_INDEX);
+    m.textures2 = uvec4(INVALID_INDEX);
     return m;
 }
 
@@ -428,8 +432,10 @@ std::vector<MixtureCase> mixture_cases() {
     return {
         {"glossy dielectric, c 0.5", test_materials()[2].material, guide_lobe(axis, 10.0f, 0.5f)},
         {"rough metal, c 0.3", test_materials()[4].material, guide_lobe(axis, 4.0f, 0.3f)},
-        {"Lambert, three lights, c 0.5", test_materials()[0].material, three_light_lobes(2.0f, 0.5f)},
-        {"rough metal, three lights, c 0.75", test_materials()[4].material, three_light_lobes(5.0f, 0.75f)},
+        {"Lambert, three lights, c 0.5", test_materials()[0].material,
+         three_light_lobes(2.0f, 0.5f)},
+        {"rough metal, three lights, c 0.75", test_materials()[4].material,
+         three_light_lobes(5.0f, 0.75f)},
     };
 }
 
