@@ -81,6 +81,27 @@ double parse_real_in(const std::string& option, const std::string& text, double 
     return value;
 }
 
+// --background: one finite number >= 0 for all three channels, or three separated by commas.
+std::array<float, 3> parse_background(const std::string& text) {
+    std::vector<std::string> parts{""};
+    for (char c : text) {
+        if (c == ',')
+            parts.emplace_back();
+        else
+            parts.back() += c;
+    }
+    if (parts.size() != 1 && parts.size() != 3)
+        throw Error("--background: '" + text + "' must be one number or R,G,B");
+    std::array<float, 3> rgb{};
+    for (size_t i = 0; i < 3; ++i) {
+        double value = parse_real("--background", parts[parts.size() == 1 ? 0 : i]);
+        if (value < 0.0 || value > 3.0e38)
+            throw Error("--background: '" + text + "' must be >= 0 and finite in every channel");
+        rgb[i] = float(value);
+    }
+    return rgb;
+}
+
 // The extension of path in lower case, with its dot.
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -120,7 +141,7 @@ bool is_index(const std::string& text) {
 // Render option values as typed, before conversion and range checks.
 struct RenderText {
     std::string spp = "64", time, width = "512", height, seed = "0", max_depth = "64";
-    std::string c_skel = "0.5", strength = "2", voxels = "128", exposure = "0";
+    std::string c_skel = "0.5", strength = "2", voxels = "128", exposure = "0", background = "0";
     std::string preview_frames;
     bool no_nee = false;
     bool no_skeleton_visibility = false;
@@ -176,6 +197,10 @@ void CommandLine::add_render_options() {
     a.add_option("--max-depth", m_text.max_depth, "hard cap on path length (default 64)")
         ->type_name("N");
     a.add_flag("--no-nee", m_text.no_nee, "turn next-event estimation off");
+    a.add_option("--background", m_text.background,
+                 "constant radiance of rays that escape the scene, one value or R,G,B (default 0); "
+                 "it lights the scene but is not light-sampled (no NEE on it)")
+        ->type_name("R,G,B");
     a.add_option("--sampling", m_render.sampling, "direction sampling: brdf, skeleton or mis")
         ->type_name("brdf|skeleton|mis");
     a.add_option("--c-skel", m_text.c_skel, "probability of the skeleton lobe (default 0.5)")
@@ -246,6 +271,7 @@ Options CommandLine::finish_render() const {
     o.seed = parse_u64("--seed", t.seed);
     o.max_depth = parse_integer<uint32_t>("--max-depth", t.max_depth, 1, kMaxDepthLimit);
     o.nee = !t.no_nee;
+    o.background = parse_background(t.background);
     o.skeleton_visibility = !t.no_skeleton_visibility;
     if (o.sampling != "brdf" && o.sampling != "skeleton" && o.sampling != "mis")
         throw Error("--sampling must be brdf, skeleton or mis (got '" + o.sampling + "')");

@@ -1,6 +1,7 @@
 #pragma once
 // The command line of DESIGN.md §3: `vkskel [render options]` and `vkskel skeleton [options]`,
 // parsed with CLI11 and checked for ranges. Nothing here touches the scene or the device.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,6 +30,7 @@ struct Options {
     uint64_t seed = 0;               // --seed
     uint32_t max_depth = 64;         // --max-depth: a hard cap only; Russian roulette ends paths
     bool nee = true;                 // off with --no-nee
+    std::array<float, 3> background{};  // --background R,G,B: radiance of escaped rays
     bool skeleton_visibility = true; // off with --no-skeleton-visibility: no shadow ray to imp_n
     std::string sampling = "mis";    // --sampling brdf|skeleton|mis
     float c_skel = 0.5f;             // --c-skel: probability of the skeleton lobe

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "host/error.h"
+#include "host/light_power.h"
 #include "shared/direction.h"
 #include "skeleton/importance.h"
 #include "skeleton/skeleton.h"
@@ -16,8 +17,6 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-
-double luminance_of(glm::vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
 
 // Area-weighted sums over one emissive primitive's triangles.
 struct EmitterSum {
@@ -94,10 +93,11 @@ std::vector<GuideLight> guide_lights(const Scene& scene, float voxel_size) {
         glm::dvec3 at = s.centroid / s.area + 0.5 * double(voxel_size) * normal;
         lights.push_back({glm::vec3(at), s.power});
     }
-    // Punctual lights with a position; power of an isotropic point of that intensity.
+    // Punctual lights with a position, with the power that light sampling gives them (a spot
+    // from its cone); directional lights get no guidance (DESIGN.md section 3).
     for (const PunctualLight& l : scene.lights)
         if (l.type != PunctualType::Directional)
-            lights.push_back({l.position, 4.0 * M_PI * l.intensity * luminance_of(l.color)});
+            lights.push_back({l.position, punctual_power(l, 1.0)});
     std::stable_sort(lights.begin(), lights.end(),
                      [](const GuideLight& a, const GuideLight& b) { return a.power > b.power; });
     return lights;

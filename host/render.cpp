@@ -51,6 +51,8 @@ RenderSettings make_settings(const Options& options, const Scene& scene) {
     settings.seed = uint32_t(options.seed ^ (options.seed >> 32));
     settings.max_depth = options.max_depth;
     settings.nee = options.nee;
+    settings.background =
+        glm::vec3(options.background[0], options.background[1], options.background[2]);
     return settings;
 }
 
@@ -106,12 +108,15 @@ RenderState open_render(const Options& options, const std::vector<std::string>& 
                         const std::vector<std::string>& device_extensions) {
     RenderState state;
     double t = monotonic_seconds();
-    state.scene = load_scene(options.scene);
+    LoadOptions load;
+    load.external_light = options.background != std::array<float, 3>{0.0f, 0.0f, 0.0f};
+    state.scene = load_scene(options.scene, load);
     state.settings = make_settings(options, state.scene);
     state.seconds_load = since(t);
 
     t = monotonic_seconds();
     Bvh bvh = build_bvh(state.scene.positions);
+    mark_alpha_triangles(state.scene, bvh);
     GpuScene gpu = build_gpu_scene(state.scene, bvh);
     state.light_count = uint32_t(gpu.lights.size());
     state.seconds_bvh = since(t);

@@ -920,7 +920,7 @@ Scene assemble(const tinygltf::Model& model, const std::string& path, const Load
 }
 
 // The final checks on the soup: refuse an empty one, warn about dropped triangles and darkness.
-void check_scene(const Scene& scene, const Warner& warn) {
+void check_scene(const Scene& scene, const Warner& warn, bool external_light) {
     if (scene.triangle_count() == 0)
         throw Error(
             "the scene has no triangles" +
@@ -932,7 +932,7 @@ void check_scene(const Scene& scene, const Warner& warn) {
     const bool emitter =
         std::any_of(scene.material_ids.begin(), scene.material_ids.end(),
                     [&](uint32_t id) { return scene.materials[id].is_emissive(); });
-    if (!emitter && scene.lights.empty())
+    if (!emitter && scene.lights.empty() && !external_light)
         warn("no emissive material and no light: the image will be black");
 }
 
@@ -954,7 +954,7 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
             budget.take(image.image.size(), 1, "image " + image.name);
         validate_model(model, warn);
         Scene scene = assemble(model, path, options, warn, budget);
-        check_scene(scene, warn);
+        check_scene(scene, warn, options.external_light);
         return scene;
     } catch (const Error& e) {
         throw Error(path + ": " + e.what());

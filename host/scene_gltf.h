@@ -20,6 +20,8 @@ struct LoadOptions {
     // Upper bound on the bytes the loader may hold at once (file, decoded accessors, the
     // triangle soup). Sizes are checked against it before anything is allocated.
     uint64_t max_bytes = uint64_t(4) << 30;
+    // Light comes from outside the file (a --background): no warning for a scene without any.
+    bool external_light = false;
 };
 
 // Loads the default scene of a glTF file (scene, else scenes[0], else every root node).

@@ -1,9 +1,22 @@
 #include "host/upload.h"
 
 namespace vkskel {
+namespace {
+
+// Every image as one R8G8B8A8_UNORM uniform texel buffer (lavapipe has no descriptor
+// indexing, so no array of images); the device's maxTexelBufferElements bounds it
+// (checked by upload_scene). The buffer is at least 16 bytes: 4 texels when there is no image.
+vk::raii::BufferView make_rgba8_view(const Device& device, const Buffer& texels) {
+    return vk::raii::BufferView(
+        device.device(),
+        {{}, texels.handle(), vk::Format::eR8G8B8A8Unorm, 0, texels.size() / 4 * 4});
+}
+
+}  // namespace
 
 SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& bvh,
                           const Guide* guide) {
+    check_texel_capacity(gpu, device.limits().maxTexelBufferElements, device.info().name);
     SceneBuffers buffers;
     buffers.bvh_nodes = make_buffer(device, bvh.nodes);
     buffers.bvh_triangles = make_buffer(device, bvh.triangles);
@@ -14,6 +27,10 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.lights = make_buffer(device, gpu.lights);
     buffers.node_grid = make_buffer(device, guide ? guide->node_grid : std::vector<int32_t>{});
     buffers.importance = make_buffer(device, guide ? guide->importance : std::vector<glm::vec4>{});
+    buffers.texture_slots = make_buffer(device, gpu.texture_slots);
+    buffers.texels = make_buffer(device, gpu.texels);
+    buffers.texel_view = make_rgba8_view(device, buffers.texels);
+    buffers.texturing = make_buffer(device, gpu.texturing);
     return buffers;
 }
 

@@ -8,11 +8,14 @@ namespace vkskel {
 
 struct SceneBuffers {
     Buffer bvh_nodes, bvh_triangles, shading, materials, lights;
-    Buffer node_grid, importance;  // skeleton guidance (placeholders without it)
+    Buffer node_grid, importance;             // skeleton guidance (placeholders without it)
+    Buffer texture_slots, texels, texturing;  // placeholders when the scene has none
     vk::raii::BufferView bvh_node_texels{nullptr}, bvh_triangle_texels{nullptr};
+    vk::raii::BufferView texel_view{nullptr};  // R8G8B8A8_UNORM over `texels`
 };
 
-// `guide` may be null (no skeleton guidance).
+// `guide` may be null (no skeleton guidance). Throws Error when the textures do not fit the
+// device's texel buffers.
 SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& bvh,
                           const Guide* guide);
 

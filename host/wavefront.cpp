@@ -13,11 +13,13 @@ using shared::WavefrontPush;
 const std::vector<std::string> KERNELS = {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits",
                                           "wf_shade",  "wf_shadow",     "wf_film"};
 
-// Storage buffers but for the BVH, read through texel buffers (vector fetches on lavapipe).
+// Storage buffers but for the BVH and the images, read through texel buffers (vector fetches
+// on lavapipe).
 std::vector<vk::DescriptorType> binding_types() {
     std::vector<vk::DescriptorType> types(shared::BINDING_COUNT, vk::DescriptorType::eStorageBuffer);
     types[shared::BINDING_BVH_NODES] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_BVH_TRIANGLES] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
     return types;
 }
 
@@ -59,6 +61,7 @@ shared::RenderParams make_render_params(const RenderSettings& s, uint32_t light_
     p.camera_up = glm::vec4(up, 0.0f);
     p.image = glm::uvec4(s.width, s.height, s.seed, s.nee ? shared::RENDER_NEE : 0u);
     p.limits = glm::uvec4(s.max_depth, light_count, 3u, 0u);
+    p.background = glm::vec4(s.background, 0.0f);
     if (s.guide) set_guide_params(p, *s.guide, s.guide_options);
     return p;
 }
@@ -81,14 +84,16 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_params.upload(device, &params, sizeof params);
     static_assert(shared::BINDING_BVH_NODES == shared::BVH_BINDING_NODES &&
                   shared::BINDING_BVH_TRIANGLES == shared::BVH_BINDING_TRIANGLES);
-    m_kernels.bind_buffers({scene.bvh_nodes.handle(), scene.bvh_triangles.handle(), m_params.handle(),
-                            scene.shading.handle(), scene.materials.handle(), scene.lights.handle(),
-                            m_paths.handle(), m_queues.handle(), m_ray_queue.handle(),
-                            m_material_queue.handle(), m_shadow_queue.handle(),
-                            m_film.buffer().handle(), scene.node_grid.handle(),
-                            scene.importance.handle()});
+    m_kernels.bind_buffers(
+        {scene.bvh_nodes.handle(), scene.bvh_triangles.handle(), m_params.handle(),
+         scene.shading.handle(), scene.materials.handle(), scene.lights.handle(), m_paths.handle(),
+         m_queues.handle(), m_ray_queue.handle(), m_material_queue.handle(),
+         m_shadow_queue.handle(), m_film.buffer().handle(), scene.node_grid.handle(),
+         scene.importance.handle(), scene.texture_slots.handle(), scene.texels.handle(),
+         scene.texturing.handle()});
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
     m_command_pool = vk::raii::CommandPool(
         device.device(), {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
     m_commands = vk::raii::CommandBuffers(device.device(),

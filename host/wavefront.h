@@ -20,6 +20,7 @@ struct RenderSettings {
     uint32_t seed = 0;
     uint32_t max_depth = 64;
     bool nee = true;
+    glm::vec3 background{0.0f};  // radiance of the rays that escape (--background)
     Camera camera;
     uint32_t pool_paths = 0;  // 0: as many as the device's storage-buffer range allows
     const Guide* guide = nullptr;  // skeleton guidance, or none (BRDF sampling)

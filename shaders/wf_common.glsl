@@ -1,7 +1,9 @@
 // Declarations every wavefront kernel shares: the descriptor set of shared/wavefront.h, the push
-// constants, queue pushes, and the reconstruction of a surface hit.
+// constants, queue pushes, the alpha test of traversal, and the reconstruction of a surface hit
+// (uv sets, normal map).
 
 #define BVH_TEXEL_BUFFERS
+#define BVH_ALPHA
 #include "shared/bvh.h"
 #include "shared/direction.h"
 #include "shared/rng.h"
@@ -16,7 +18,7 @@ layout(push_constant) uniform Push { WavefrontPush pc; };
 layout(std430, binding = BINDING_PARAMS) readonly buffer ParamsBuffer { RenderParams params; };
 layout(std430, binding = BINDING_SHADING) readonly buffer ShadingBuffer { TriangleShading shading[]; };
 layout(std430, binding = BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
-layout(std430, binding = BINDING_LIGHTS) readonly buffer LightBuffer { EmissiveTriangle lights[]; };
+layout(std430, binding = BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };
 layout(std430, binding = BINDING_PATHS) buffer PathBuffer { PathState paths[]; };
 layout(std430, binding = BINDING_QUEUES) coherent buffer QueueBuffer { Queues queues; };
 layout(std430, binding = BINDING_RAY_QUEUE) buffer RayQueue { uint ray_queue[]; };
@@ -25,6 +27,11 @@ layout(std430, binding = BINDING_SHADOW_QUEUE) buffer ShadowQueue { ShadowRay sh
 layout(std430, binding = BINDING_FILM) buffer FilmBuffer { FilmPixel film[]; };
 layout(std430, binding = BINDING_NODE_GRID) readonly buffer NodeGrid { int node_grid[]; };
 layout(std430, binding = BINDING_IMPORTANCE) readonly buffer Importance { vec4 importance[]; };
+layout(std430, binding = BINDING_TEXTURE_SLOTS) readonly buffer TextureSlots { TextureSlot texture_slots[]; };
+layout(binding = BINDING_TEXELS) uniform samplerBuffer texture_texels;
+layout(std430, binding = BINDING_TEXTURING) readonly buffer Texturing { TriangleTexturing texturing[]; };
+
+#include "shared/texture.h"
 
 // The path's pixel, and its random numbers for this bounce.
 uint path_pixel(uint path) { return pc.wave_start + path; }
@@ -56,15 +63,62 @@ BvhRay make_ray(vec3 origin, vec3 direction, float tmax) {
     return ray;
 }
 
-// The closest hit along a ray: (t, bits(triangle), barycentrics), t = -1 for a miss.
-vec4 trace_closest(vec3 origin, vec3 direction, float tmax) {
+// ---- Texture coordinates ----------------------------------------------------------------------
+
+// Barycentric interpolation, (u, v) weighting vertices 1 and 2 (as bvh.h reports hits).
+vec2 interpolate2(vec2 a, vec2 b, vec2 c, vec2 uv) { return (1.0f - uv.x - uv.y) * a + uv.x * b + uv.y * c; }
+vec4 interpolate4(vec4 a, vec4 b, vec4 c, vec2 uv) { return (1.0f - uv.x - uv.y) * a + uv.x * b + uv.y * c; }
+
+vec2 triangle_uv0(uint triangle, vec2 b) {
+    vec4 uv01 = shading[triangle].uv01;
+    return interpolate2(uv01.xy, uv01.zw, shading[triangle].uv2_ids.xy, b);
+}
+
+// TEXCOORD_1, for materials with MATERIAL_TEXCOORD1 (the array is a placeholder otherwise).
+vec2 triangle_uv1(uint triangle, vec2 b) {
+    return interpolate2(texturing[triangle].uv1_01.xy, texturing[triangle].uv1_01.zw,
+                        texturing[triangle].uv1_2.xy, b);
+}
+
+uint material_flags(Material m) { return floatBitsToUint(m.params.w); }
+
+vec2 material_uv1(Material m, uint triangle, vec2 b) {
+    return (material_flags(m) & MATERIAL_TEXCOORD1) != 0u ? triangle_uv1(triangle, b) : vec2(0.0f);
+}
+
+// ---- Alpha in traversal -----------------------------------------------------------------------
+
+// The ray being traced (its path's pixel, its kind), for the stochastic opacity of
+// alpha-blended triangles; set by trace_closest and trace_occluded.
+uint g_alpha_pixel = 0u;
+uint g_alpha_kind = ALPHA_RAY_EXTENSION;
+
+// bvh.h's alpha hook: MASK and BLEND at the hit's uv; BLEND's number is a hash of the ray's
+// (pixel, sample, bounce, kind) and the triangle, so the decision is deterministic per ray.
+bool bvh_alpha_accept(uint triangle, vec2 barycentrics) {
+    Material m = materials[floatBitsToUint(shading[triangle].uv2_ids.z)];
+    float alpha = material_alpha(m, triangle_uv0(triangle, barycentrics),
+                                 material_uv1(m, triangle, barycentrics));
+    uint dimension = DIM_ALPHA | (g_alpha_kind << ALPHA_KIND_SHIFT) | triangle;
+    float u = rng_float(params.image.z, g_alpha_pixel, pc.sample_index, pc.bounce, dimension);
+    return material_alpha_accepts(m, alpha, u);
+}
+
+// The closest hit along path `path`'s next ray: (t, bits(triangle), barycentrics), t = -1 for a
+// miss.
+vec4 trace_closest(uint path, vec3 origin, vec3 direction, float tmax) {
+    g_alpha_pixel = path_pixel(path);
+    g_alpha_kind = ALPHA_RAY_EXTENSION;
     BvhHit hit;
     if (!bvh_intersect_closest(make_ray(origin, direction, tmax), hit)) return vec4(-1.0f);
     return vec4(hit.t, uintBitsToFloat(hit.triangle), hit.barycentrics);
 }
 
-// Whether anything lies along the ray before tmax (in units of `direction`).
-bool trace_occluded(vec3 origin, vec3 direction, float tmax) {
+// Whether anything lies along a ray of path `path` (an ALPHA_RAY_* kind) before tmax (in units
+// of `direction`).
+bool trace_occluded(uint path, uint kind, vec3 origin, vec3 direction, float tmax) {
+    g_alpha_pixel = path_pixel(path);
+    g_alpha_kind = kind;
     return bvh_occluded(make_ray(origin, direction, tmax));
 }
 
@@ -75,31 +129,51 @@ void triangle_positions(uint triangle, OUT(vec3) p0, OUT(vec3) p1, OUT(vec3) p2)
     p2 = t.v2.xyz;
 }
 
+// ---- Surface hits -----------------------------------------------------------------------------
+
 // A surface hit rebuilt from the path's (t, triangle, barycentrics).
 struct SurfaceHit {
     vec3 position;
     vec3 geometric_normal;  // unit, on the counter-clockwise (front) side
-    vec3 shading_normal;    // interpolated, unit, on the side of geometric_normal
+    vec3 shading_normal;    // interpolated (normal-mapped), unit, on the side of geometric_normal
     bool front_face;        // the ray arrived on the front side
     uint material;
     uint light;             // emissive triangle index, or INVALID_INDEX
+    vec2 uv0;               // TEXCOORD_0
+    vec2 uv1;               // TEXCOORD_1 where the material reads it, else 0
 };
+
+// The interpolated normal, normal-mapped where the material has a normal texture; unit, on
+// the side of the vertex normals. A mapped normal that would lie below the geometric surface
+// (on the side the interpolated normal is flipped to) is not used.
+vec3 shading_normal_of(uint triangle, vec2 b, Material m, vec2 uv0, vec2 uv1, vec3 ng) {
+    TriangleShading s = shading[triangle];
+    vec3 n = interpolate4(s.n0, s.n1, s.n2, b).xyz;
+    n = dot(n, n) > 0.0f ? normalize(n) : ng;
+    float side = dot(n, ng) < 0.0f ? -1.0f : 1.0f;
+    if (m.textures.w == INVALID_INDEX) return side * n;
+    TriangleTexturing x = texturing[triangle];
+    vec4 tangent = interpolate4(x.t0, x.t1, x.t2, b);
+    vec3 texel = texture_sample(texture_slots[m.textures.w], uv0, uv1).rgb;
+    vec3 mapped = normal_mapped(n, tangent, texel, m.emission.w);
+    return side * (side * dot(mapped, ng) >= TEXTURE_MIN_NORMAL_COS ? mapped : n);
+}
 
 SurfaceHit surface_hit(PathState state) {
     uint triangle = floatBitsToUint(state.hit.y);
     vec2 b = state.hit.zw;
     vec3 p0, p1, p2;
     triangle_positions(triangle, p0, p1, p2);
-    TriangleShading s = shading[triangle];
     SurfaceHit hit;
     hit.position = (1.0f - b.x - b.y) * p0 + b.x * p1 + b.y * p2;
     hit.geometric_normal = normalize(cross(p1 - p0, p2 - p0));
-    vec3 n = (1.0f - b.x - b.y) * s.n0.xyz + b.x * s.n1.xyz + b.y * s.n2.xyz;
-    n = dot(n, n) > 0.0f ? normalize(n) : hit.geometric_normal;
-    hit.shading_normal = dot(n, hit.geometric_normal) < 0.0f ? -n : n;
     hit.front_face = dot(state.direction.xyz, hit.geometric_normal) < 0.0f;
-    hit.material = floatBitsToUint(s.uv2_ids.z);
-    hit.light = floatBitsToUint(s.uv2_ids.w);
+    hit.material = floatBitsToUint(shading[triangle].uv2_ids.z);
+    hit.light = floatBitsToUint(shading[triangle].uv2_ids.w);
+    Material m = materials[hit.material];
+    hit.uv0 = triangle_uv0(triangle, b);
+    hit.uv1 = material_uv1(m, triangle, b);
+    hit.shading_normal = shading_normal_of(triangle, b, m, hit.uv0, hit.uv1, hit.geometric_normal);
     return hit;
 }
 

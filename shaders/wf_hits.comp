@@ -1,31 +1,35 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Misses and emitter hits: emitted radiance reached by the traced ray, weighted by MIS against
-// the light sampling done at the previous vertex; the first hit's albedo, normal and depth; the
-// paths that go on enter the material queue.
+// Misses and emitter hits: the background reached by an escaping ray, emitted radiance reached
+// by the traced ray, weighted by MIS against the light sampling done at the previous vertex; the
+// first hit's albedo, normal and depth; the paths that go on enter the material queue.
 #include "wf_common.glsl"
 
 // Solid-angle pdf with which next-event estimation would have chosen this point.
 float light_pdf(SurfaceHit hit, float distance, vec3 direction) {
-    EmissiveTriangle light = lights[hit.light];
+    Light light = lights[hit.light];
     float cos_light = abs(dot(hit.geometric_normal, direction));
     return pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance * distance, cos_light);
 }
 
+// Emitted radiance (emission times the emissive texture at the hit's uv), MIS-weighted.
 vec3 emitted(SurfaceHit hit, PathState state) {
     Material m = materials[hit.material];
     bool two_sided = (floatBitsToUint(m.params.w) & MATERIAL_DOUBLE_SIDED) != 0u;
     if (hit.light == INVALID_INDEX || (!hit.front_face && !two_sided)) return vec3(0.0f);
+    vec3 le = textured_emission(m, hit.uv0, hit.uv1);
     bool specular = (floatBitsToUint(state.direction.w) & PATH_SPECULAR_BOUNCE) != 0u;
-    if (specular || (params.image.w & RENDER_NEE) == 0u) return m.emission.rgb;
+    if (specular || (params.image.w & RENDER_NEE) == 0u) return le;
     float weight = power_heuristic(state.origin.w, light_pdf(hit, state.hit.x, state.direction.xyz));
-    return weight * m.emission.rgb;
+    return weight * le;
 }
 
 // The first hit's features: albedo, depth, normal, and the skeleton node it maps to (+1, 0 for
 // none) for the EXR's skeleton layer.
 void record_first_hit(uint path, SurfaceHit hit, float distance) {
-    paths[path].albedo = vec4(materials[hit.material].base_color.rgb, distance);
+    Material m = materials[hit.material];
+    vec3 albedo = m.base_color.rgb * texture_or_white(m.textures.x, hit.uv0, hit.uv1).rgb;
+    paths[path].albedo = vec4(albedo, distance);
     vec3 side = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
     float node = float(guide_node(hit.position, side) + 1);
     paths[path].normal = vec4(hit.shading_normal, node);
@@ -36,7 +40,11 @@ void main() {
     if (entry == INVALID_INDEX) return;
     uint path = ray_queue[entry];
     PathState state = paths[path];
-    if (state.hit.x < 0.0f) return;  // escaped: no environment light in glTF scenes
+    // Escaped: the constant background (not light-sampled, so no MIS weight).
+    if (state.hit.x < 0.0f) {
+        paths[path].radiance.rgb += state.throughput.rgb * params.background.rgb;
+        return;
+    }
     SurfaceHit hit = surface_hit(state);
     if (pc.bounce == 0u) record_first_hit(path, hit, state.hit.x);
     paths[path].radiance.rgb += state.throughput.rgb * emitted(hit, state);

@@ -8,5 +8,5 @@ void main() {
     if (entry == INVALID_INDEX) return;
     uint path = ray_queue[entry];
     PathState state = paths[path];
-    paths[path].hit = trace_closest(state.origin.xyz, state.direction.xyz, FLOAT_MAX);
+    paths[path].hit = trace_closest(path, state.origin.xyz, state.direction.xyz, FLOAT_MAX);
 }

@@ -8,7 +8,7 @@
 // The skeleton lobes at a vertex: toward each guided light's importance point of the node,
 // weighted by the light's choice probability; a light is left out where its point lies below
 // the surface or (optionally) is not visible. No lobe at all: the BRDF alone (c = 0).
-GuideLobe guide_at(SurfaceHit hit, vec3 side_normal, Frame frame) {
+GuideLobe guide_at(uint path, SurfaceHit hit, vec3 side_normal, Frame frame) {
     GuideLobe g = guide_lobe_none();
     if ((params.image.w & RENDER_GUIDE) == 0u) return g;
     int node = guide_node(hit.position, side_normal);
@@ -20,7 +20,7 @@ GuideLobe guide_at(SurfaceHit hit, vec3 side_normal, Frame frame) {
         if (point.w == 0.0f || dot(to, side_normal) <= 0.0f) continue;
         vec3 origin = offset_origin(hit.position, hit.geometric_normal, to);
         bool test = (params.image.w & RENDER_GUIDE_VISIBILITY) != 0u;
-        if (test && trace_occluded(origin, point.xyz - origin, 0.999f)) continue;
+        if (test && trace_occluded(path, ALPHA_RAY_GUIDE, origin, point.xyz - origin, 0.999f)) continue;
         guide_add_lobe(g, frame_to_local(frame, normalize(to)), params.guide_weights[l]);
     }
     g.exponent = params.guide_settings.y;
@@ -28,41 +28,110 @@ GuideLobe guide_at(SurfaceHit hit, vec3 side_normal, Frame frame) {
     return g;
 }
 
-// Chooses an emissive triangle with probability proportional to its power (binary search of
-// the CDF held in radiance.w).
+// Chooses a light with probability proportional to its power (binary search of the CDF held
+// in p2.w).
 uint choose_light(float u) {
     uint lo = 0u, hi = params.limits.y - 1u;
     while (lo < hi) {
         uint mid = (lo + hi) / 2u;
-        if (u < lights[mid].radiance.w) hi = mid; else lo = mid + 1u;
+        if (u < lights[mid].p2.w) hi = mid; else lo = mid + 1u;
     }
     return lo;
 }
 
-// One light sample: a shadow ray toward a point on a power-chosen emissive triangle.
+// A light sample seen from a surface point: the direction towards it, the point (unless it is
+// at infinity), the arriving radiance divided by the sample's probability (choice included),
+// and its solid-angle density for MIS (0 for the delta lights: BRDF sampling never hits them).
+struct LightSample {
+    vec3 wi;
+    vec3 point;
+    bool at_infinity;
+    vec3 value;
+    float pdf;
+};
+
+LightSample no_light_sample() {
+    LightSample ls;
+    ls.wi = vec3(0.0f, 0.0f, 1.0f);
+    ls.point = vec3(0.0f);
+    ls.at_infinity = false;
+    ls.value = vec3(0.0f);
+    ls.pdf = 0.0f;
+    return ls;
+}
+
+// A uniform point on an emissive triangle; its radiance is the emission times the emissive
+// texture at the point's uv, times the expected opacity of an alpha-tested emitter (what the
+// rays that hit it see on average).
+LightSample sample_emissive_triangle(Light light, vec3 position, vec2 u) {
+    LightSample ls = no_light_sample();
+    vec3 b = sample_uniform_triangle(u);
+    ls.point = b.x * light.p0.xyz + b.y * light.p1.xyz + b.z * light.p2.xyz;
+    vec3 to_light = ls.point - position;
+    float distance_sq = dot(to_light, to_light);
+    if (!(distance_sq > 0.0f)) return ls;
+    ls.wi = to_light * inversesqrt(distance_sq);
+    vec3 light_normal = normalize(cross(light.p1.xyz - light.p0.xyz, light.p2.xyz - light.p0.xyz));
+    float cos_light = -dot(ls.wi, light_normal);
+    bool two_sided = (light.info.y & MATERIAL_DOUBLE_SIDED) != 0u;
+    if (cos_light <= 0.0f && !two_sided) return ls;
+    Material m = materials[light.info.w];
+    vec2 uv0 = triangle_uv0(light.info.z, b.yz);
+    vec2 uv1 = material_uv1(m, light.info.z, b.yz);
+    vec3 le = textured_emission(m, uv0, uv1);
+    if ((light.info.y & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) != 0u)
+        le *= material_coverage(m, material_alpha(m, uv0, uv1));
+    ls.pdf = pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance_sq, abs(cos_light));
+    if (ls.pdf > 0.0f) ls.value = le / ls.pdf;
+    return ls;
+}
+
+// KHR_lights_punctual: a point or spot light of radiant intensity I gives I / r^2 (a spot
+// times its smooth angular attenuation); a directional light gives its irradiance.
+LightSample sample_punctual_light(Light light, vec3 position) {
+    LightSample ls = no_light_sample();
+    float probability = light.p1.w;
+    if (!(probability > 0.0f)) return ls;  // a light of no power, picked by the CDF's rounding
+    if (light.info.x == LIGHT_DIRECTIONAL) {
+        ls.wi = -light.p1.xyz;
+        ls.at_infinity = true;
+        ls.value = light.radiance.rgb / probability;
+        return ls;
+    }
+    vec3 to_light = light.p0.xyz - position;
+    float distance_sq = dot(to_light, to_light);
+    if (!(distance_sq > 0.0f)) return ls;
+    ls.point = light.p0.xyz;
+    ls.wi = to_light * inversesqrt(distance_sq);
+    float attenuation = 1.0f;
+    if (light.info.x == LIGHT_SPOT)
+        attenuation = sqr(clamp(dot(light.p1.xyz, -ls.wi) * light.p2.x + light.p2.y, 0.0f, 1.0f));
+    ls.value = light.radiance.rgb * (attenuation / (distance_sq * probability));
+    return ls;
+}
+
+// One light sample: a shadow ray toward a power-chosen light, carrying the MIS-weighted
+// contribution (weight 1 for delta lights).
 void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Material m,
                   GuideLobe guide, vec3 side_normal, vec3 throughput) {
-    EmissiveTriangle light = lights[choose_light(path_random(path, DIM_LIGHT_CHOICE))];
-    vec3 point = sample_triangle_point(light.p0.xyz, light.p1.xyz, light.p2.xyz,
-                                       path_random2(path, DIM_LIGHT_POINT));
-    vec3 to_light = point - hit.position;
-    float distance_sq = dot(to_light, to_light);
-    vec3 wi = to_light * inversesqrt(distance_sq);
-    vec3 light_normal = normalize(cross(light.p1.xyz - light.p0.xyz, light.p2.xyz - light.p0.xyz));
-    float cos_light = -dot(wi, light_normal);
-    bool two_sided = (floatBitsToUint(light.p2.w) & MATERIAL_DOUBLE_SIDED) != 0u;
-    if (cos_light <= 0.0f && !two_sided) return;
-    if (dot(wi, side_normal) <= 0.0f) return;  // below the geometric surface
-    vec3 wi_local = frame_to_local(frame, wi);
+    Light light = lights[choose_light(path_random(path, DIM_LIGHT_CHOICE))];
+    LightSample ls = light.info.x == LIGHT_TRIANGLE
+                         ? sample_emissive_triangle(light, hit.position, path_random2(path, DIM_LIGHT_POINT))
+                         : sample_punctual_light(light, hit.position);
+    if (max3(ls.value) <= 0.0f) return;
+    if (dot(ls.wi, side_normal) <= 0.0f) return;  // below the geometric surface
+    vec3 wi_local = frame_to_local(frame, ls.wi);
     vec3 f = brdf_eval(m, wo_local, wi_local) * max(wi_local.z, 0.0f);
     if (max3(f) <= 0.0f) return;
-    float pdf_light = pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance_sq, abs(cos_light));
-    float weight = power_heuristic(pdf_light, direction_pdf(m, wo_local, wi_local, guide));
+    float weight = ls.pdf > 0.0f ? power_heuristic(ls.pdf, direction_pdf(m, wo_local, wi_local, guide)) : 1.0f;
     ShadowRay ray;
-    ray.origin = vec4(offset_origin(hit.position, hit.geometric_normal, wi), 0.0f);
-    ray.origin.w = length(point - ray.origin.xyz) * (1.0f - 1e-4f);
-    ray.direction = vec4(normalize(point - ray.origin.xyz), uintBitsToFloat(path));
-    ray.contribution = vec4(throughput * f * light.radiance.rgb * (weight / pdf_light), 0.0f);
+    ray.origin = vec4(offset_origin(hit.position, hit.geometric_normal, ls.wi), FLOAT_MAX);
+    ray.direction = vec4(ls.wi, uintBitsToFloat(path));
+    if (!ls.at_infinity) {
+        ray.origin.w = length(ls.point - ray.origin.xyz) * (1.0f - 1e-4f);
+        ray.direction.xyz = normalize(ls.point - ray.origin.xyz);
+    }
+    ray.contribution = vec4(throughput * f * ls.value * weight, 0.0f);
     push_shadow(ray);
 }
 
@@ -82,14 +151,14 @@ void main() {
     uint path = material_queue[entry];
     PathState state = paths[path];
     SurfaceHit hit = surface_hit(state);
-    Material m = materials[hit.material];
+    Material m = textured_material(materials[hit.material], hit.uv0, hit.uv1);
     vec3 wo = -state.direction.xyz;
     vec3 side_normal = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
     vec3 shading_normal = hit.front_face ? hit.shading_normal : -hit.shading_normal;
     Frame frame = frame_from_normal(shading_normal);
     vec3 wo_local = frame_to_local(frame, wo);
     vec3 throughput = state.throughput.rgb;
-    GuideLobe guide = guide_at(hit, side_normal, frame);
+    GuideLobe guide = guide_at(path, hit, side_normal, frame);
 
     if ((params.image.w & RENDER_NEE) != 0u && params.limits.y > 0u)
         sample_light(path, hit, frame, wo_local, m, guide, side_normal, throughput);

@@ -24,6 +24,15 @@
 //           the same bytes), about 1.6x faster on lavapipe. Check maxTexelBufferElements
 //           (4 texels a node, 3 a triangle; the spec only guarantees 65536).
 //
+// Alpha. A triangle whose v0.w holds the bits of BVH_TRIANGLE_ALPHA (alpha MASK or BLEND) is
+// asked, at each geometric hit, whether the ray stops there; a refusal lets the ray go on as if
+// the triangle were not there, in closest-hit and any-hit traversal alike. Other triangles pay
+// one bit test:
+//   - C++:  BvhView::alpha (may be null: every triangle is opaque), called with alpha_context.
+//   - GLSL: with BVH_ALPHA defined before the include, the includer defines
+//           `bool bvh_alpha_accept(uint triangle, vec2 barycentrics)` (declared here); without
+//           it the flag is ignored.
+//
 // Ray-triangle test: watertight (Woop, Benthin and Wald, JCGT 2013), without the double-
 // precision fallback: a ray through a shared edge or vertex hits at least one of the triangles
 // (edge functions equal to zero are accepted on both sides; `precise` forbids the FMA
@@ -58,6 +67,8 @@ const uint BVH_LEAF_FIRST_MASK = 0x07ffffffu;
 const float BVH_MIN_DIRECTION = 1e-37f;
 // Ize's conservative slab test: the far distance is scaled by 1 + 2 gamma(3).
 const float BVH_SLAB_SLACK = 1.0000004f;
+// BvhTriangle.v0.w bits: the triangle takes the alpha test (see above).
+const uint BVH_TRIANGLE_ALPHA = 1u;
 
 // Four children: quantised bounds and references.
 struct BvhNode {
@@ -70,7 +81,7 @@ struct BvhNode {
 
 // One triangle in BVH order, world space.
 struct BvhTriangle {
-    vec4 v0;  // xyz vertex 0, w unused
+    vec4 v0;  // xyz vertex 0, w = bits(BVH_TRIANGLE_ALPHA or 0)
     vec4 v1;
     vec4 v2;
 };
@@ -111,9 +122,14 @@ SHARED_END
 // Buffer access, per language.
 #ifdef __cplusplus
 namespace vkskel::shared {
+// Whether a ray stops at a hit of an alpha-tested triangle (see "Alpha" above).
+using BvhAlphaTest = bool (*)(const void* context, uint triangle, vec2 barycentrics);
+
 struct BvhView {
     const BvhNode* nodes;
     const BvhTriangle* triangles;
+    BvhAlphaTest alpha = nullptr;  // null: every triangle is opaque
+    const void* alpha_context = nullptr;
 };
 }  // namespace vkskel::shared
 #define BVH_PARAM const BvhView &bvh,
@@ -123,6 +139,8 @@ struct BvhView {
 #define BVH_PRECISE
 // The traversal's helpers take structs by value, as GLSL must; inlined, the copies vanish.
 #define BVH_INLINE [[gnu::always_inline]] inline
+#define BVH_ALPHA_ACCEPT(triangle, barycentrics) \
+    (bvh.alpha == nullptr || bvh.alpha(bvh.alpha_context, triangle, barycentrics))
 #else
 #ifndef BVH_SET
 #define BVH_SET 0
@@ -171,6 +189,10 @@ layout(set = BVH_SET, binding = BVH_BINDING_TRIANGLES, std430) readonly
 #define BVH_ARG
 #define BVH_PRECISE precise
 #define BVH_INLINE
+#ifdef BVH_ALPHA
+bool bvh_alpha_accept(uint triangle, vec2 barycentrics);
+#define BVH_ALPHA_ACCEPT(triangle, barycentrics) bvh_alpha_accept(triangle, barycentrics)
+#endif
 #endif
 
 SHARED_BEGIN
@@ -278,15 +300,20 @@ BVH_INLINE bool bvh_leaf_hit(BVH_PARAM uint first, uint count, BvhRayState r, bo
                              INOUT(BvhHit) hit) {
     bool found = false;
     for (uint i = first; i < first + count; ++i) {
+        BvhTriangle triangle = BVH_TRIANGLE(i);
         float t;
         vec2 barycentrics;
-        if (bvh_triangle_hit(BVH_TRIANGLE(i), r, hit.t, t, barycentrics)) {
-            hit.t = t;
-            hit.triangle = i;
-            hit.barycentrics = barycentrics;
-            found = true;
-            if (any_hit) break;
-        }
+        if (!bvh_triangle_hit(triangle, r, hit.t, t, barycentrics)) continue;
+#ifdef BVH_ALPHA_ACCEPT
+        // An alpha-tested triangle may let the ray through.
+        bool alpha_tested = (floatBitsToUint(triangle.v0.w) & BVH_TRIANGLE_ALPHA) != 0u;
+        if (alpha_tested && !BVH_ALPHA_ACCEPT(i, barycentrics)) continue;
+#endif
+        hit.t = t;
+        hit.triangle = i;
+        hit.barycentrics = barycentrics;
+        found = true;
+        if (any_hit) break;
     }
     return found;
 }

@@ -12,6 +12,7 @@ const uint MATERIAL_DOUBLE_SIDED = 1u;
 const uint MATERIAL_ALPHA_MASK = 2u;    // alphaMode MASK: opaque where alpha >= cutoff
 const uint MATERIAL_ALPHA_BLEND = 4u;   // alphaMode BLEND: stochastic opacity alpha
 const uint MATERIAL_THIN_WALLED = 8u;   // transmission without a volume (thickness 0)
+const uint MATERIAL_TEXCOORD1 = 16u;    // a texture of it reads TEXCOORD_1 (TriangleTexturing)
 
 // The glTF metallic-roughness material with KHR_materials_specular / _ior /
 // _emissive_strength / _transmission / _volume folded in. Texture slots index TextureSlot.
@@ -45,16 +46,41 @@ struct TriangleShading {
     vec4 n0;              // xyz vertex normals (world space, unit)
     vec4 n1;
     vec4 n2;
-    vec4 uv01;            // xy = uv of vertex 0, zw = uv of vertex 1
+    vec4 uv01;            // xy = uv of vertex 0, zw = uv of vertex 1 (TEXCOORD_0)
     vec4 uv2_ids;         // xy = uv of vertex 2, z = bits(material), w = bits(light or INVALID)
 };
 
-// One emissive triangle for next-event estimation, in light order.
-struct EmissiveTriangle {
-    vec4 p0;              // xyz world position, w = area
-    vec4 p1;              // xyz, w = probability of choosing this light
-    vec4 p2;              // xyz, w = bits(flags: MATERIAL_DOUBLE_SIDED)
-    vec4 radiance;        // rgb emitted radiance, w = cumulative probability up to and including it
+// What texturing needs beyond TriangleShading, in BVH triangle order: tangents for normal
+// maps and the second uv set. A separate array (each storage buffer has its own size limit,
+// 128 MiB on lavapipe) read only for materials with a normal texture or MATERIAL_TEXCOORD1;
+// empty (a placeholder) when no material needs it.
+struct TriangleTexturing {
+    vec4 t0;              // xyz vertex tangents (world space, unit), w = bitangent sign (+-1)
+    vec4 t1;
+    vec4 t2;
+    vec4 uv1_01;          // xy = TEXCOORD_1 of vertex 0, zw = of vertex 1
+    vec4 uv1_2;           // xy = TEXCOORD_1 of vertex 2, zw unused
+};
+
+// Light types (Light.info.x).
+const uint LIGHT_TRIANGLE = 0u;         // an emissive triangle
+const uint LIGHT_POINT = 1u;            // KHR_lights_punctual point
+const uint LIGHT_SPOT = 2u;             // KHR_lights_punctual spot
+const uint LIGHT_DIRECTIONAL = 3u;      // KHR_lights_punctual directional
+
+// One light for next-event estimation, in light order: the emissive triangles (BVH order),
+// then the punctual lights (scene order). One CDF over all of them, in proportion to power.
+struct Light {
+    vec4 p0;              // triangle: vertex 0, w = area; point, spot: position; w unused else
+    vec4 p1;              // triangle: vertex 1; spot, directional: unit direction the light
+                          // travels; w = probability of choosing this light
+    vec4 p2;              // triangle: vertex 2; spot: x = cone scale, y = cone offset (the
+                          // attenuation is clamp(cos x + y, 0, 1)^2); w = cumulative probability
+                          // up to and including this light
+    vec4 radiance;        // rgb: triangle: emitted radiance (factor, x emissive texture); point,
+                          // spot: radiant intensity (W/sr); directional: irradiance (W/m^2)
+    uvec4 info;           // x = LIGHT_* type, y = material flags (MATERIAL_*), z = triangle (BVH
+                          // order) or INVALID_INDEX, w = material or INVALID_INDEX
 };
 
 SHARED_END
@@ -68,8 +94,9 @@ static_assert(offsetof(Material, transmission) == 64 && offsetof(Material, textu
 static_assert(sizeof(TextureSlot) == 48 && offsetof(TextureSlot, transform_v) == 32);
 static_assert(sizeof(TriangleShading) == 80);
 static_assert(offsetof(TriangleShading, uv01) == 48 && offsetof(TriangleShading, uv2_ids) == 64);
-static_assert(sizeof(EmissiveTriangle) == 64);
-static_assert(offsetof(EmissiveTriangle, radiance) == 48);
+static_assert(sizeof(TriangleTexturing) == 80 && offsetof(TriangleTexturing, uv1_01) == 48);
+static_assert(sizeof(Light) == 80);
+static_assert(offsetof(Light, radiance) == 48 && offsetof(Light, info) == 64);
 }  // namespace vkskel::shared
 #endif
 

@@ -13,7 +13,7 @@ const uint BINDING_BVH_TRIANGLES = 1u;   // as BVH_BINDING_TRIANGLES
 const uint BINDING_PARAMS = 2u;          // RenderParams
 const uint BINDING_SHADING = 3u;         // TriangleShading[]
 const uint BINDING_MATERIALS = 4u;       // Material[]
-const uint BINDING_LIGHTS = 5u;          // EmissiveTriangle[]
+const uint BINDING_LIGHTS = 5u;          // Light[]
 const uint BINDING_PATHS = 6u;           // PathState[]
 const uint BINDING_QUEUES = 7u;          // Queues
 const uint BINDING_RAY_QUEUE = 8u;       // uint[] path indices
@@ -22,7 +22,10 @@ const uint BINDING_SHADOW_QUEUE = 10u;   // ShadowRay[]
 const uint BINDING_FILM = 11u;           // FilmPixel[]
 const uint BINDING_NODE_GRID = 12u;      // int[] per voxel: nearest skeleton node, or -1
 const uint BINDING_IMPORTANCE = 13u;     // vec4[] per (node, guided light): xyz point, w = valid
-const uint BINDING_COUNT = 14u;
+const uint BINDING_TEXTURE_SLOTS = 14u;  // TextureSlot[] (shared/texture.h)
+const uint BINDING_TEXELS = 15u;         // uniform texel buffer, R8G8B8A8_UNORM: every image
+const uint BINDING_TEXTURING = 16u;      // TriangleTexturing[] (placeholder when unused)
+const uint BINDING_COUNT = 17u;
 
 const uint WORKGROUP_SIZE = 64u;
 
@@ -39,6 +42,15 @@ const uint DIM_LIGHT_POINT = 3u;    // 2
 const uint DIM_DIRECTION = 5u;      // 3: strategy / lobe choice and the direction
 const uint DIM_ROULETTE = 8u;
 const uint DIMENSIONS_PER_BOUNCE = 16u;
+
+// Stochastic opacity (alpha BLEND): the number that decides whether a ray stops at a triangle
+// has dimension DIM_ALPHA | kind << ALPHA_KIND_SHIFT | triangle (triangle < 2^27, see bvh.h),
+// apart from every per-bounce dimension, so each (ray, triangle) gets its own.
+const uint DIM_ALPHA = 0x80000000u;
+const uint ALPHA_KIND_SHIFT = 27u;
+const uint ALPHA_RAY_EXTENSION = 0u;  // the path's next ray
+const uint ALPHA_RAY_SHADOW = 1u;     // a light sample's shadow ray
+const uint ALPHA_RAY_GUIDE = 2u;      // the skeleton lobe's visibility test
 
 // RenderParams.flags
 const uint RENDER_NEE = 1u;
@@ -60,6 +72,7 @@ struct RenderParams {
     uvec4 guide_dims;       // xyz voxels, w = guided lights (at most GUIDE_MAX_LOBES)
     vec4 guide_settings;    // x = c (probability of the skeleton lobe), y = exponent s
     vec4 guide_weights;     // choice probability q_L of each guided light
+    vec4 background;        // rgb: radiance of the rays that escape (--background); w unused
 };
 
 // Per dispatch.
@@ -117,7 +130,8 @@ SHARED_END
 #ifdef __cplusplus
 #include <cstddef>
 namespace vkskel::shared {
-static_assert(sizeof(RenderParams) == 160 && offsetof(RenderParams, image) == 64);
+static_assert(sizeof(RenderParams) == 176 && offsetof(RenderParams, image) == 64);
+static_assert(offsetof(RenderParams, background) == 160);
 static_assert(offsetof(RenderParams, guide_origin) == 96 && offsetof(RenderParams, guide_weights) == 144);
 static_assert(sizeof(WavefrontPush) == 32);
 static_assert(sizeof(PathState) == 112 && offsetof(PathState, hit) == 64);

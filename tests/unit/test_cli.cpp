@@ -60,6 +60,7 @@ TEST(Cli, Defaults) {
     EXPECT_EQ(o.seed, 0u);
     EXPECT_EQ(o.max_depth, 64u);
     EXPECT_TRUE(o.nee);
+    EXPECT_EQ(o.background, (std::array<float, 3>{0.0f, 0.0f, 0.0f}));
     EXPECT_EQ(o.sampling, "mis");
     EXPECT_FLOAT_EQ(o.c_skel, 0.5f);
     EXPECT_FLOAT_EQ(o.skeleton_strength, 2.0f);
@@ -294,6 +295,7 @@ TEST(Cli, Help) {
                                "--seed",
                                "--max-depth",
                                "--no-nee",
+                               "--background",
                                "--sampling",
                                "--c-skel",
                                "--skeleton-strength",
@@ -313,6 +315,25 @@ TEST(Cli, Help) {
     EXPECT_EQ(s.exit_code, 0);
     EXPECT_NE(s.message.find("--complex"), std::string::npos) << s.message;
     EXPECT_NE(s.message.find("--void"), std::string::npos) << s.message;
+}
+
+// --background: one value for every channel or R,G,B; finite and >= 0; --help says it is not
+// light-sampled.
+TEST(Cli, Background) {
+    EXPECT_EQ(render({"--background", "2.5"}).render.background,
+              (std::array<float, 3>{2.5f, 2.5f, 2.5f}));
+    EXPECT_EQ(render({"--background", "0.1,0.2,3"}).render.background,
+              (std::array<float, 3>{0.1f, 0.2f, 3.0f}));
+    EXPECT_EQ(render({"--background=0,0,0"}).render.background,
+              (std::array<float, 3>{0.0f, 0.0f, 0.0f}));
+    expect_refused(render({"--background", "1,2"}), "--background");
+    expect_refused(render({"--background", "1,2,3,4"}), "--background");
+    expect_refused(render({"--background", "-1"}), "--background");
+    expect_refused(render({"--background", "1,x,1"}), "--background");
+    expect_refused(render({"--background", "inf"}), "--background");
+    expect_refused(render({"--background", "1,,1"}), "--background");
+    std::string help = parse({"--help"}).message;
+    EXPECT_NE(help.find("no NEE"), std::string::npos) << help;
 }
 
 // --version: one line on stdout, exit 0.
