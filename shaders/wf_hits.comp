@@ -35,6 +35,14 @@ void record_first_hit(uint path, SurfaceHit hit, float distance) {
     paths[path].normal = vec4(hit.shading_normal, node);
 }
 
+// Absorption inside a volume (KHR_materials_volume) along the segment that ends on its surface
+// from inside, by Beer's law.
+vec3 segment_transmittance(SurfaceHit hit, float distance) {
+    Material m = materials[hit.material];
+    if (hit.front_face || material_thin_walled(m)) return vec3(1.0f);
+    return exp(-m.attenuation.rgb * distance);
+}
+
 void main() {
     uint entry = queue_entry(QUEUE_RAY);
     if (entry == INVALID_INDEX) return;
@@ -47,6 +55,8 @@ void main() {
     }
     SurfaceHit hit = surface_hit(state);
     if (pc.bounce == 0u) record_first_hit(path, hit, state.hit.x);
+    state.throughput.rgb *= segment_transmittance(hit, state.hit.x);
+    paths[path].throughput = state.throughput;
     paths[path].radiance.rgb += state.throughput.rgb * emitted(hit, state);
     if (pc.bounce < params.limits.x) push_material(path);
 }

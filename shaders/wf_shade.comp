@@ -110,6 +110,20 @@ LightSample sample_punctual_light(Light light, vec3 position) {
     return ls;
 }
 
+// Whether a direction lies on the same side of the geometric surface as of the shading one:
+// reflection above both, transmission below both; anything else would leak light.
+bool same_side(vec3 wi, vec3 side_normal, vec3 wi_local) {
+    return (dot(wi, side_normal) > 0.0f) == (wi_local.z > 0.0f);
+}
+
+// The material at a hit, textured; a volume seen from inside has the inverse relative index of
+// refraction (the convention of shared/btdf.h).
+Material material_at(SurfaceHit hit) {
+    Material m = textured_material(materials[hit.material], hit.uv0, hit.uv1);
+    if (!hit.front_face && !material_thin_walled(m)) m.params.z = 1.0f / m.params.z;
+    return m;
+}
+
 // One light sample: a shadow ray toward a power-chosen light, carrying the MIS-weighted
 // contribution (weight 1 for delta lights).
 void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Material m,
@@ -119,9 +133,9 @@ void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Materia
                          ? sample_emissive_triangle(light, hit.position, path_random2(path, DIM_LIGHT_POINT))
                          : sample_punctual_light(light, hit.position);
     if (max3(ls.value) <= 0.0f) return;
-    if (dot(ls.wi, side_normal) <= 0.0f) return;  // below the geometric surface
     vec3 wi_local = frame_to_local(frame, ls.wi);
-    vec3 f = brdf_eval(m, wo_local, wi_local) * max(wi_local.z, 0.0f);
+    if (!same_side(ls.wi, side_normal, wi_local)) return;
+    vec3 f = brdf_eval(m, wo_local, wi_local) * abs(wi_local.z);
     if (max3(f) <= 0.0f) return;
     float weight = ls.pdf > 0.0f ? power_heuristic(ls.pdf, direction_pdf(m, wo_local, wi_local, guide)) : 1.0f;
     ShadowRay ray;
@@ -151,7 +165,7 @@ void main() {
     uint path = material_queue[entry];
     PathState state = paths[path];
     SurfaceHit hit = surface_hit(state);
-    Material m = textured_material(materials[hit.material], hit.uv0, hit.uv1);
+    Material m = material_at(hit);
     vec3 wo = -state.direction.xyz;
     vec3 side_normal = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
     vec3 shading_normal = hit.front_face ? hit.shading_normal : -hit.shading_normal;
@@ -166,7 +180,7 @@ void main() {
     vec3 u = vec3(path_random(path, DIM_DIRECTION), path_random2(path, DIM_DIRECTION + 1u));
     DirectionSample s = sample_direction(m, wo_local, guide, u);
     vec3 wi = frame_to_world(frame, s.wi);
-    if (s.pdf <= 0.0f || max3(s.weight) <= 0.0f || dot(wi, side_normal) <= 0.0f) return;
+    if (s.pdf <= 0.0f || max3(s.weight) <= 0.0f || !same_side(wi, side_normal, s.wi)) return;
     throughput *= s.weight;
     if (!survives_roulette(path, throughput)) return;
 

@@ -173,6 +173,7 @@ SHARED_INLINE Material textured_material(TEXTURE_PARAM Material m, vec2 uv0, vec
     m.params.y *= mr.y;
     vec4 e = texture_or_white(TEXTURE_ARG m.textures.z, uv0, uv1);
     m.emission = vec4(vec3(m.emission) * vec3(e), m.emission.w);
+    m.transmission.x *= texture_or_white(TEXTURE_ARG m.textures2.x, uv0, uv1).x;
     return m;
 }
 

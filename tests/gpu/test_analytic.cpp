@@ -82,6 +82,33 @@ TEST_P(Analytic, WhiteFurnaceWithoutNee) {
         1.0 / 0.4);
 }
 
+// The furnace with a smooth, lossless, white dielectric sphere inside: a thin wall (R + T = 1)
+// or a solid ball (refracting in and out) leaves the radiance field, so the answer, unchanged.
+TestScene furnace_with_glass(float thickness) {
+    TestScene scene = furnace(0.6f, 1.0f);
+    TestMaterial glass;
+    glass.base_color = glm::vec3(1.0f);
+    glass.roughness = 0.0f;
+    glass.lambert = false;
+    glass.transmission = 1.0f;
+    glass.thickness = thickness;
+    glass.double_sided = true;
+    scene.sphere(scene.material(glass), glm::vec3(0.35f, 0.1f, -0.5f), 0.3f, 24, false);
+    return scene;
+}
+
+TEST_P(Analytic, WhiteFurnaceWithThinWalledGlass) {
+    TempDir dir;
+    expect_agrees(render_mean(dir, furnace_with_glass(0.0f), "--width 16 --height 16 --spp 64" + sampling()),
+                  1.0 / 0.4);
+}
+
+TEST_P(Analytic, WhiteFurnaceWithSolidGlass) {
+    TempDir dir;
+    expect_agrees(render_mean(dir, furnace_with_glass(0.6f), "--width 16 --height 16 --spp 64" + sampling()),
+                  1.0 / 0.4);
+}
+
 // View factor from a point to a parallel a x b rectangle at height c with one corner above it.
 double corner_view_factor(double a, double b, double c) {
     double x = a / c, y = b / c;
@@ -126,6 +153,48 @@ TEST_P(Analytic, PlaneUnderParallelLight) {
 
 TEST_P(Analytic, PlaneUnderParallelLightWithoutNee) {
     expect_plane_agrees("--width 16 --height 16 --spp 256 --no-nee" + sampling());
+}
+
+// A slab of absorbing, index-matched (ior 1) material filling the view in front of a constant
+// background: each pixel sees background x attenuationColor^(thickness / attenuationDistance)
+// in expectation (Beer's law; Fresnel reflection is below 1e-8 at these angles, though the
+// sampler still picks the reflection lobe now and then, so pixels are noisy).
+TEST(Volume, AbsorptionFollowsBeersLaw) {
+    const float depth = 0.5f, distance = 0.25f;
+    TestScene scene;
+    TestMaterial tinted;
+    tinted.lambert = false;
+    tinted.roughness = 0.0f;
+    tinted.transmission = 1.0f;
+    tinted.ior = 1.0f;
+    tinted.thickness = depth;
+    tinted.base_color = glm::vec3(1.0f);
+    tinted.attenuation_color = glm::vec3(0.8f, 0.5f, 0.2f);
+    tinted.attenuation_distance = distance;
+    int slab = scene.material(tinted);
+    float s = 2.0f, z0 = -1.0f, z1 = z0 - depth;
+    scene.quad(slab, {-s, -s, z0}, {s, -s, z0}, {s, s, z0}, {-s, s, z0});  // faces the camera
+    scene.quad(slab, {-s, -s, z1}, {-s, s, z1}, {s, s, z1}, {s, -s, z1});  // faces away
+    TestCamera camera;
+    camera.yfov = 0.1f;
+    scene.camera(camera);
+    TempDir dir;
+    scene.write(dir.file("slab.gltf"));
+    RunResult run = run_vkskel("--scene " + dir.file("slab.gltf") + " --out " + dir.file("out.exr") +
+                               " --quiet --sampling brdf --background 1 --width 8 --height 8 --spp 64");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    Image image = read_exr(dir.file("out.exr"));
+    for (int c = 0; c < 3; ++c) {
+        MeanEstimate e;
+        double n = double(image.rgb.size() / 3);
+        for (size_t i = c; i < image.rgb.size(); i += 3) e.mean += image.rgb[i], e.variance += image.variance[i];
+        e.mean /= n;
+        e.variance /= n * n;
+        double expected = std::pow(double(tinted.attenuation_color[c]), depth / distance);
+        EXPECT_LT(std::abs(e.mean - expected), 4.5 * std::sqrt(e.variance) + 1e-6)
+            << "channel " << c << " mean " << e.mean << " expected " << expected;
+        EXPECT_LT(std::sqrt(e.variance), 0.03 * expected) << "too noisy to test anything";
+    }
 }
 
 }  // namespace

@@ -44,6 +44,15 @@ std::string material_json(const TestMaterial& m) {
       << ",\"doubleSided\":" << (m.double_sided ? "true" : "false") << ",\"extensions\":{"
       << "\"KHR_materials_emissive_strength\":{\"emissiveStrength\":" << strength << "}";
     if (m.lambert) s << ",\"KHR_materials_specular\":{\"specularFactor\":0}";
+    if (m.transmission > 0.0f)
+        s << ",\"KHR_materials_transmission\":{\"transmissionFactor\":" << m.transmission
+          << "},\"KHR_materials_ior\":{\"ior\":" << m.ior << "}";
+    if (m.thickness > 0.0f) {
+        s << ",\"KHR_materials_volume\":{\"thicknessFactor\":" << m.thickness
+          << ",\"attenuationColor\":" << vec(m.attenuation_color);
+        if (m.attenuation_distance > 0.0f) s << ",\"attenuationDistance\":" << m.attenuation_distance;
+        s << "}";
+    }
     s << "}}";
     return s.str();
 }

@@ -15,6 +15,11 @@ struct TestMaterial {
     glm::vec3 emission{0.0f};     // emissiveFactor (values > 1 go to emissive_strength)
     bool lambert = true;          // KHR_materials_specular specularFactor 0
     bool double_sided = false;
+    float transmission = 0.0f;    // KHR_materials_transmission (0: not written)
+    float ior = 1.5f;             // KHR_materials_ior, written with transmission
+    float thickness = 0.0f;       // KHR_materials_volume thicknessFactor (0: thin-walled)
+    glm::vec3 attenuation_color{1.0f};
+    float attenuation_distance = 0.0f;  // 0: infinite (no absorption)
 };
 
 struct TestCamera {
