@@ -68,6 +68,51 @@ TEST(CliErrors, UnsupportedOutputExtension) {
     EXPECT_FALSE(std::filesystem::exists(dir.file("x.bmp")));
 }
 
+// A copy of the sample TextureTransformTest (a .gltf with external PNGs) in `dir`, its JSON text
+// passed through `edit` first.
+std::string texture_sample_copy(const TempDir& dir, std::string (*edit)(std::string)) {
+    namespace fs = std::filesystem;
+    fs::path from = fs::path(VKSKEL_SAMPLES_DIR) / "TextureTransformTest";
+    for (const auto& entry : fs::directory_iterator(from))
+        fs::copy_file(entry.path(), fs::path(dir.file(entry.path().filename().string())));
+    std::string path = dir.file("TextureTransformTest.gltf");
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    write_text(path, edit(text));
+    return path;
+}
+
+std::string replace_first(std::string text, const std::string& from, const std::string& to) {
+    size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(CliErrors, TextureIndexOutOfRange) {
+    TempDir dir;
+    std::string scene = texture_sample_copy(dir, [](std::string t) {
+        return replace_first(t, "\"baseColorTexture\": {\n          \"index\": 0",
+                             "\"baseColorTexture\": {\n          \"index\": 99");
+    });
+    expect_refused(dir, "--scene " + scene + " --background 1", "texture");
+}
+
+TEST(CliErrors, ImageThatFailsToDecode) {
+    TempDir dir;
+    std::string scene = texture_sample_copy(dir, [](std::string t) { return t; });
+    write_text(dir.file("UV.png"), "\x89PNG\r\n\x1a\n but not an image");
+    expect_refused(dir, "--scene " + scene + " --background 1", "UV.png");
+}
+
+TEST(CliErrors, BadByteStride) {
+    TempDir dir;
+    std::string scene = texture_sample_copy(dir, [](std::string t) {
+        return replace_first(t, "\"byteLength\": 48,\n      \"name\": \"Positions\"",
+                             "\"byteLength\": 48, \"byteStride\": 3,\n      \"name\": \"Positions\"");
+    });
+    expect_refused(dir, "--scene " + scene + " --background 1", "byteStride");
+}
+
 TEST(CliWarnings, NoLightRendersBlackWithOneWarning) {
     TempDir dir;
     TestScene scene;
