@@ -26,19 +26,6 @@ std::string scene_path(const std::string& name) {
     return std::string(VKSKEL_SCENES_DIR) + "/" + name + ".gltf";
 }
 
-// An image and the samples per pixel it has.
-struct Render {
-    Image image;
-    uint32_t spp = 0;
-};
-
-Render read_render(const std::string& path) {
-    Render r;
-    ImageMetadata meta;
-    r.image = read_exr(path, &meta);
-    r.spp = meta.spp;
-    return r;
-}
 
 Render reference(const std::string& name) {
     return read_render(std::string(VKSKEL_TEST_DATA) + "/references/" + name + ".exr");

@@ -48,18 +48,6 @@ std::string sample_path(const Sample& s) {
     return std::string(VKSKEL_SAMPLES_DIR) + "/" + s.path;
 }
 
-struct Render {
-    Image image;
-    uint32_t spp = 0;
-};
-
-Render read_render(const std::string& path) {
-    Render r;
-    ImageMetadata meta;
-    r.image = read_exr(path, &meta);
-    r.spp = meta.spp;
-    return r;
-}
 
 class SampleImage : public ::testing::TestWithParam<Sample> {};
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/output_exr.h"
 #include "stats/chi2.h"
 
 namespace vkskel::test {
@@ -86,6 +87,14 @@ Comparison compare_images(const Image& test_image, uint32_t test_spp, const Imag
     double ref_mean = image_mean(ref);
     c.mean_ratio = ref_mean > 0 ? image_mean(test_image) / ref_mean : 1.0;
     return c;
+}
+
+Render read_render(const std::string& path) {
+    Render r;
+    ImageMetadata meta;
+    r.image = read_exr(path, &meta);
+    r.spp = meta.spp;
+    return r;
 }
 
 }  // namespace vkskel::test

@@ -34,4 +34,12 @@ Comparison compare_images(const Image& test, uint32_t test_spp, const Image& ref
 // The mean of each channel over the image.
 double image_mean(const Image& image);
 
+// An EXR render and the samples per pixel its header records.
+struct Render {
+    Image image;
+    uint32_t spp = 0;
+};
+
+Render read_render(const std::string& path);
+
 }  // namespace vkskel::test
