@@ -57,7 +57,8 @@ Kernels::Kernels(const Device& device, const std::vector<std::string>& kernels, 
               push_bytes) {}
 
 Kernels::Kernels(const Device& device, const std::vector<std::string>& kernels,
-                 const std::vector<vk::DescriptorType>& bindings, uint32_t push_bytes)
+                 const std::vector<vk::DescriptorType>& bindings, uint32_t push_bytes,
+                 const std::vector<uint32_t>& constants)
     : m_device(device), m_cache_path(cache_path(device)), m_types(bindings) {
     const auto& dev = device.device();
     // A corrupt or foreign cache is ignored by the driver (its header is checked).
@@ -81,11 +82,16 @@ Kernels::Kernels(const Device& device, const std::vector<std::string>& kernels,
         dev, {vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, pool_sizes});
     m_set = std::move(vk::raii::DescriptorSets(dev, {*m_pool, set_layout})[0]);
 
+    std::vector<vk::SpecializationMapEntry> entries;
+    for (uint32_t i = 0; i < constants.size(); ++i)
+        entries.emplace_back(i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t));
+    vk::SpecializationInfo specialization(entries, vk::ArrayProxyNoTemporaries<const uint32_t>(constants));
     for (const auto& name : kernels) {
         auto spirv = embedded_spirv(name);
         if (spirv.empty()) throw Error("internal: no embedded kernel named " + name);
         vk::raii::ShaderModule module(dev, {{}, spirv.size_bytes(), spirv.data()});
-        vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module, "main");
+        vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module, "main",
+                                                constants.empty() ? nullptr : &specialization);
         vk::ComputePipelineCreateInfo info({}, stage, *m_layout);
         m_pipelines.emplace(name, vk::raii::Pipeline(dev, m_cache, info));
     }

@@ -16,9 +16,11 @@ public:
     // `push_bytes` of push constants.
     Kernels(const Device& device, const std::vector<std::string>& kernels, uint32_t bindings,
             uint32_t push_bytes);
-    // The same with the descriptor type of each binding (storage or uniform texel buffers).
+    // The same with the descriptor type of each binding (storage or uniform texel buffers) and
+    // the values of specialization constants 0, 1, ... (32-bit each; bools as 0 or 1).
     Kernels(const Device& device, const std::vector<std::string>& kernels,
-            const std::vector<vk::DescriptorType>& bindings, uint32_t push_bytes);
+            const std::vector<vk::DescriptorType>& bindings, uint32_t push_bytes,
+            const std::vector<uint32_t>& constants = {});
     ~Kernels();
     Kernels(const Kernels&) = delete;
     Kernels& operator=(const Kernels&) = delete;

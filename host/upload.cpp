@@ -1,5 +1,7 @@
 #include "host/upload.h"
 
+#include <algorithm>
+
 namespace vkskel {
 namespace {
 
@@ -27,6 +29,10 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.lights = make_buffer(device, gpu.lights);
     buffers.node_grid = make_buffer(device, guide ? guide->node_grid : std::vector<int32_t>{});
     buffers.importance = make_buffer(device, guide ? guide->importance : std::vector<glm::vec4>{});
+    buffers.textured = !gpu.texture_slots.empty();
+    buffers.alpha_tested = std::any_of(bvh.triangles.begin(), bvh.triangles.end(), [](const auto& t) {
+        return (glm::floatBitsToUint(t.v0.w) & shared::BVH_TRIANGLE_ALPHA) != 0u;
+    });
     buffers.texture_slots = make_buffer(device, gpu.texture_slots);
     buffers.texels = make_buffer(device, gpu.texels);
     buffers.texel_view = make_rgba8_view(device, buffers.texels);

@@ -12,6 +12,10 @@ struct SceneBuffers {
     Buffer texture_slots, texels, texturing;  // placeholders when the scene has none
     vk::raii::BufferView bvh_node_texels{nullptr}, bvh_triangle_texels{nullptr};
     vk::raii::BufferView texel_view{nullptr};  // R8G8B8A8_UNORM over `texels`
+    // What the kernels need compiled in (specialization constants): without them the alpha test
+    // and texture lookups fold away, which lavapipe's SIMD code would otherwise execute masked.
+    bool alpha_tested = false;                 // some BVH triangle carries BVH_TRIANGLE_ALPHA
+    bool textured = false;                     // some material has a texture slot
 };
 
 // `guide` may be null (no skeleton guidance). Throws Error when the textures do not fit the

@@ -4,6 +4,11 @@
 
 #define BVH_TEXEL_BUFFERS
 #define BVH_ALPHA
+// Set by the host per scene (host/upload.h): false folds the alpha test and the texture lookups
+// away at pipeline creation.
+layout(constant_id = 0) const bool SCENE_ALPHA_TESTED = true;
+layout(constant_id = 1) const bool SCENE_TEXTURED = true;
+#define TEXTURES_ENABLED SCENE_TEXTURED
 #include "shared/bvh.h"
 #include "shared/direction.h"
 #include "shared/rng.h"
@@ -96,6 +101,7 @@ uint g_alpha_kind = ALPHA_RAY_EXTENSION;
 // bvh.h's alpha hook: MASK and BLEND at the hit's uv; BLEND's number is a hash of the ray's
 // (pixel, sample, bounce, kind) and the triangle, so the decision is deterministic per ray.
 bool bvh_alpha_accept(uint triangle, vec2 barycentrics) {
+    if (!SCENE_ALPHA_TESTED) return true;
     Material m = materials[floatBitsToUint(shading[triangle].uv2_ids.z)];
     float alpha = material_alpha(m, triangle_uv0(triangle, barycentrics),
                                  material_uv1(m, triangle, barycentrics));

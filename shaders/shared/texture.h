@@ -22,6 +22,12 @@
 #include "shared/prelude.h"
 #include "shared/scene_types.h"
 
+// The includer may define TEXTURES_ENABLED as a constant (a specialization constant in the
+// kernels) that is false for a scene without textures.
+#ifndef TEXTURES_ENABLED
+#define TEXTURES_ENABLED true
+#endif
+
 SHARED_BEGIN
 
 // Wrap modes (TextureSlot.image.w: bits 0-1 for s, bits 2-3 for t).
@@ -159,7 +165,7 @@ SHARED_INLINE vec4 texture_sample(TEXTURE_PARAM TextureSlot s, vec2 uv0, vec2 uv
 
 // Slot `slot` sampled, or white where there is none (INVALID_INDEX).
 SHARED_INLINE vec4 texture_or_white(TEXTURE_PARAM uint slot, vec2 uv0, vec2 uv1) {
-    if (slot == INVALID_INDEX) return vec4(1.0f);
+    if (!TEXTURES_ENABLED || slot == INVALID_INDEX) return vec4(1.0f);
     return texture_sample(TEXTURE_ARG TEXTURE_SLOT(slot), uv0, uv1);
 }
 
