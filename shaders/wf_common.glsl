@@ -183,15 +183,20 @@ SurfaceHit surface_hit(PathState state) {
     return hit;
 }
 
-// The skeleton node of the void voxel just off the surface, on the side the ray came from;
-// -1 when there is none.
+// The skeleton node of the first void voxel off the surface, on the side the ray came from; -1
+// when there is none. The voxels a surface touches are solid, and the band they form reaches up
+// to sqrt(3) voxels along the normal, so the lookup steps out by half a voxel up to two voxels.
 int guide_node(vec3 position, vec3 side_normal) {
     if ((params.image.w & RENDER_GUIDE) == 0u) return -1;
     float voxel = params.guide_origin.w;
-    vec3 p = position + 0.5f * voxel * side_normal;
-    ivec3 v = ivec3(floor((p - params.guide_origin.xyz) / voxel));
-    if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(params.guide_dims.xyz)))) return -1;
-    return node_grid[uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z))];
+    for (int step = 1; step <= 4; ++step) {
+        vec3 p = position + (0.5f * float(step) * voxel) * side_normal;
+        ivec3 v = ivec3(floor((p - params.guide_origin.xyz) / voxel));
+        if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(params.guide_dims.xyz)))) return -1;
+        int node = node_grid[uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z))];
+        if (node >= 0) return node;
+    }
+    return -1;
 }
 
 // A ray origin off the surface on the side of `side`, far enough to escape self-intersection.

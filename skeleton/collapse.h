@@ -272,16 +272,20 @@ private:
     void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread, bool concurrent) {
         constexpr int faces = 2 * D, cofaces = 2 * (4 - D);
         const CellNeighbours& table = m_grid.neighbours(m_grid.load(cell_index));
+#pragma GCC unroll 6
         for (int n = 0; n < faces; ++n) {
             const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
             const uint8_t s = m_grid.load(h);
             if (!(s & cell::present) || (s & cell::protect)) continue;
             const CellNeighbours& h_table = m_grid.neighbours(s);
-            // Count the present cofaces, stopping at two (then h is neither free nor a facet).
+            // Count the present cofaces without branches (the loop is unrolled: a constant
+            // count of loads beats early exits that the branch predictor cannot guess).
             int count = 0, slot = 0;
-            for (int c = 0; c < cofaces && count < 2; ++c) {
-                if (m_grid.load(static_cast<uint32_t>(h + h_table.cofaces[c])) & cell::present)
-                    ++count, slot = c;
+#pragma GCC unroll 6
+            for (int c = 0; c < cofaces; ++c) {
+                const int present =
+                    m_grid.load(static_cast<uint32_t>(h + h_table.cofaces[c])) & cell::present;
+                count += present, slot = present ? c : slot;
             }
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || m_policy.may_not_remove(h) || !try_queue(h, concurrent)) continue;

@@ -80,6 +80,27 @@ TEST(Render, SkeletonLayerShowsTheNodes) {
     EXPECT_TRUE(read_exr(dir.file("b.exr")).skeleton.empty());
 }
 
+// Every surface the camera sees maps to a node: the lookup steps out of the solid band of voxels
+// the surface touches. (Half a voxel off the surface, 96% of the door's pixels found none.)
+TEST(Render, EverySurfaceMapsToANode) {
+    TempDir dir;
+    for (const char* scene : {"door", "corridor", "cornell-box"}) {
+        const std::string path = std::string(VKSKEL_SCENES_DIR) + "/" + scene + ".gltf";
+        RunResult run = run_vkskel("--scene " + path + " --out " + dir.file("n.exr") +
+                                   " --width 64 --spp 1 --quiet");
+        ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+        Image image = read_exr(dir.file("n.exr"));
+        // Pixels whose first ray hit something (depth 0: the ray escaped).
+        size_t none = 0, hits = 0;
+        for (size_t p = 0; p < image.depth.size(); ++p) {
+            if (image.depth[p] <= 0.0f) continue;
+            ++hits, none += image.skeleton[3 * p] == 0.0f && image.skeleton[3 * p + 1] == 0.0f;
+        }
+        EXPECT_GT(hits, image.depth.size() / 2) << scene;
+        EXPECT_LT(double(none), 0.05 * double(hits)) << scene;
+    }
+}
+
 // `vkskel skeleton` writes the graph with each node's importance points, the void grid and the
 // stats object of DESIGN.md §3.
 TEST(SkeletonCommand, WritesPlyVoidAndStats) {
