@@ -47,7 +47,7 @@ echo
 "$root/scripts/bench_skeleton.sh"
 
 echo
-echo "skeleton guidance against BRDF sampling (relMSE against the 4096-spp references):"
+echo "skeleton guidance against BRDF sampling (relMSE against 4096-spp references, mean over seeds):"
 "$root/scripts/bench_guidance.sh"
 
 

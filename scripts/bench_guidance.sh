@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Skeleton guidance against BRDF sampling (a benchmark, not a test): relMSE against the
-# 4096-spp references of tests/references (64 pixels wide) at equal spp, and at equal time (the
-# time of brdf at 64 spp, the skeleton's build counted in mis's budget). With SWEEP=1, also the
-# sweep of --skeleton-strength s and --c-skel c at equal time on the door and corridor scenes.
+# Skeleton guidance against BRDF sampling (a benchmark, not a test): relMSE against a reference
+# at equal spp, and at equal time (the time of brdf at 64 spp, the skeleton's build counted in
+# mis's budget). With SWEEP=1, also the sweep of --skeleton-strength s and --c-skel c at equal
+# time on the door and corridor scenes. Every relMSE is the mean over the seeds of GUIDE_SEEDS
+# (default 1 2 3): one 64-pixel render is too noisy to rank strategies closer than about 20%.
+# GUIDE_WIDTH (default 64, the committed references) sets the image width: at 64 pixels the
+# build is a large share of brdf's budget, so equal time favours brdf there.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
@@ -11,18 +14,43 @@ bench=$build/vkskel_bench
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 scenes=${GUIDE_SCENES:-"door corridor cornell-box"}
+seeds=${GUIDE_SEEDS:-"1 2 3"}
+# At the default 64 pixels the committed test references serve; at another GUIDE_WIDTH a
+# reference of GUIDE_REF_SPP samples (default 4096) is rendered once into the build directory.
+width=${GUIDE_WIDTH:-64}
+ref_spp=${GUIDE_REF_SPP:-4096}
 
-# render NAME SCENE OPTIONS...: renders at the references' size, prints relMSE and seconds.
-render() {
-  local name=$1 scene=$2
-  shift 2
-  "$bin" --scene "$root/scenes/$scene.gltf" --width 64 --seed 4242 --quiet \
+# reference SCENE: the path of the scene's reference at this width.
+reference() {
+  if [[ $width == 64 ]]; then echo "$root/tests/references/$1.exr"; return; fi
+  local ref="$build/guide-references/$1-$width-$ref_spp.exr"
+  if [[ ! -f $ref ]]; then
+    mkdir -p "$build/guide-references"
+    "$bin" --scene "$root/scenes/$1.gltf" --width "$width" --spp "$ref_spp" --seed 777 \
+        --sampling brdf --quiet --out "$ref" >&2
+  fi
+  echo "$ref"
+}
+
+# render_seed SEED NAME SCENE OPTIONS...: one render at the references' size; prints relMSE,
+# render seconds and skeleton build seconds.
+render_seed() {
+  local seed=$1 name=$2 scene=$3
+  shift 3
+  "$bin" --scene "$root/scenes/$scene.gltf" --width "$width" --seed "$seed" --quiet \
       --out "$out/$name.exr" --stats "$out/$name.json" "$@"
   local err secs guide
-  err=$("$bench" relmse "$out/$name.exr" "$root/tests/references/$scene.exr")
+  err=$("$bench" relmse "$out/$name.exr" "$(reference "$scene")")
   secs=$(sed -n 's/.*"render": \([0-9.e+-]*\).*/\1/p' "$out/$name.json" | head -1)
   guide=$(awk -F: '/"(voxelize|skeleton|importance)": [0-9]/ {gsub(/[ ,]/, "", $2); s += $2} END {printf "%.3f", s}' "$out/$name.json")
   echo "$err $secs $guide"
+}
+
+# render NAME SCENE OPTIONS...: render_seed's three figures, each the mean over the seeds.
+render() {
+  local seed
+  for seed in $seeds; do render_seed "$seed" "$@"; done |
+    awk '{e += $1; t += $2; g += $3; n++} END {printf "%.6g %.4f %.3f\n", e / n, t / n, g / n}'
 }
 
 printf '%-12s %-6s %9s %9s %9s %10s %10s %8s\n' scene method "16 spp" "64 spp" "256 spp" "equal time" "vs brdf" "build s"
