@@ -69,7 +69,6 @@ std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& 
 std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance) {
     const int64_t sx = 1, sy = dims.x, sz = static_cast<int64_t>(dims.x) * dims.y;
     const int64_t steps[6] = {-sx, sx, -sy, sy, -sz, sz};
-    std::vector<uint16_t> omega(distance.size(), 0);
     // Ball centres, bucketed by radius: voxels with no 6-neighbour at D + 1.
     uint16_t max_radius = 0;
     for (uint16_t v : distance) max_radius = std::max(max_radius, v);
@@ -96,33 +95,36 @@ std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& 
             }
         }
     }
-    // reach[x] = 1 + the best remaining reach seen at x (0: never reached).
-    std::vector<uint16_t> reach(distance.size(), 0);
+    // Per voxel, Ω in the high half and 1 + the best remaining reach seen (0: never reached) in
+    // the low half: one load per neighbour.
+    std::vector<uint32_t> state(distance.size(), 0);
     std::vector<uint32_t> frontier, next;
     for (int radius = max_radius; radius >= 1; --radius) {
+        const uint32_t here = static_cast<uint32_t>(radius) << 16;
         // Seed the centres of this radius with reach radius - 1.
         frontier.clear();
         for (uint32_t c : centres[radius]) {
-            if (reach[c] >= radius) continue;
-            reach[c] = static_cast<uint16_t>(radius);
-            if (!omega[c]) omega[c] = static_cast<uint16_t>(radius);
+            if ((state[c] & 0xFFFF) >= static_cast<uint32_t>(radius)) continue;
+            state[c] = (state[c] ? state[c] & 0xFFFF0000u : here) | static_cast<uint32_t>(radius);
             frontier.push_back(c);
         }
         // BFS layer by layer, the reach dropping by one per layer; balls stay in the grid.
-        for (int r = radius - 1; r > 0 && !frontier.empty(); --r) {
+        for (uint32_t r = static_cast<uint32_t>(radius) - 1; r > 0 && !frontier.empty(); --r) {
             next.clear();
             for (uint32_t v : frontier) {
                 for (int64_t s : steps) {
                     const uint32_t w = static_cast<uint32_t>(v + s);
-                    if (reach[w] >= r) continue;
-                    reach[w] = static_cast<uint16_t>(r);
-                    if (!omega[w]) omega[w] = static_cast<uint16_t>(radius);
+                    const uint32_t old = state[w];
+                    if ((old & 0xFFFF) >= r) continue;
+                    state[w] = (old ? old & 0xFFFF0000u : here) | r;
                     next.push_back(w);
                 }
             }
             frontier.swap(next);
         }
     }
+    std::vector<uint16_t> omega(distance.size());
+    for (size_t i = 0; i < omega.size(); ++i) omega[i] = static_cast<uint16_t>(state[i] >> 16);
     return omega;
 }
 
