@@ -165,7 +165,8 @@ vec3 shading_normal_of(uint triangle, vec2 b, Material m, vec2 uv0, vec2 uv1, ve
     return side * (side * dot(mapped, ng) >= TEXTURE_MIN_NORMAL_COS ? mapped : n);
 }
 
-SurfaceHit surface_hit(PathState state) {
+// The hit a path's closest-hit record describes, and (in m) the material of its triangle.
+SurfaceHit surface_hit(PathState state, out Material m) {
     uint triangle = floatBitsToUint(state.hit.y);
     vec2 b = state.hit.zw;
     vec3 p0, p1, p2;
@@ -176,7 +177,7 @@ SurfaceHit surface_hit(PathState state) {
     hit.front_face = dot(state.direction.xyz, hit.geometric_normal) < 0.0f;
     hit.material = floatBitsToUint(shading[triangle].uv2_ids.z);
     hit.light = floatBitsToUint(shading[triangle].uv2_ids.w);
-    Material m = materials[hit.material];
+    m = materials[hit.material];
     hit.uv0 = triangle_uv0(triangle, b);
     hit.uv1 = material_uv1(m, triangle, b);
     hit.shading_normal = shading_normal_of(triangle, b, m, hit.uv0, hit.uv1, hit.geometric_normal);

@@ -13,8 +13,7 @@ float light_pdf(SurfaceHit hit, float distance, vec3 direction) {
 }
 
 // Emitted radiance (emission times the emissive texture at the hit's uv), MIS-weighted.
-vec3 emitted(SurfaceHit hit, PathState state) {
-    Material m = materials[hit.material];
+vec3 emitted(SurfaceHit hit, Material m, PathState state) {
     bool two_sided = (floatBitsToUint(m.params.w) & MATERIAL_DOUBLE_SIDED) != 0u;
     if (hit.light == INVALID_INDEX || (!hit.front_face && !two_sided)) return vec3(0.0f);
     vec3 le = textured_emission(m, hit.uv0, hit.uv1);
@@ -26,8 +25,7 @@ vec3 emitted(SurfaceHit hit, PathState state) {
 
 // The first hit's features: albedo, depth, normal, and the skeleton node it maps to (+1, 0 for
 // none) for the EXR's skeleton layer.
-void record_first_hit(uint path, SurfaceHit hit, float distance) {
-    Material m = materials[hit.material];
+void record_first_hit(uint path, SurfaceHit hit, Material m, float distance) {
     vec3 albedo = m.base_color.rgb * texture_or_white(m.textures.x, hit.uv0, hit.uv1).rgb;
     paths[path].albedo = vec4(albedo, distance);
     vec3 side = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
@@ -37,8 +35,7 @@ void record_first_hit(uint path, SurfaceHit hit, float distance) {
 
 // Absorption inside a volume (KHR_materials_volume) along the segment that ends on its surface
 // from inside, by Beer's law.
-vec3 segment_transmittance(SurfaceHit hit, float distance) {
-    Material m = materials[hit.material];
+vec3 segment_transmittance(SurfaceHit hit, Material m, float distance) {
     if (hit.front_face || material_thin_walled(m)) return vec3(1.0f);
     return exp(-m.attenuation.rgb * distance);
 }
@@ -53,10 +50,11 @@ void main() {
         paths[path].radiance.rgb += state.throughput.rgb * params.background.rgb;
         return;
     }
-    SurfaceHit hit = surface_hit(state);
-    if (pc.bounce == 0u) record_first_hit(path, hit, state.hit.x);
-    state.throughput.rgb *= segment_transmittance(hit, state.hit.x);
+    Material m;
+    SurfaceHit hit = surface_hit(state, m);
+    if (pc.bounce == 0u) record_first_hit(path, hit, m, state.hit.x);
+    state.throughput.rgb *= segment_transmittance(hit, m, state.hit.x);
     paths[path].throughput = state.throughput;
-    paths[path].radiance.rgb += state.throughput.rgb * emitted(hit, state);
+    paths[path].radiance.rgb += state.throughput.rgb * emitted(hit, m, state);
     if (pc.bounce < params.limits.x) push_material(path);
 }

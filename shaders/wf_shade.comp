@@ -118,8 +118,8 @@ bool same_side(vec3 wi, vec3 side_normal, vec3 wi_local) {
 
 // The material at a hit, textured; a volume seen from inside has the inverse relative index of
 // refraction (the convention of shared/btdf.h).
-Material material_at(SurfaceHit hit) {
-    Material m = textured_material(materials[hit.material], hit.uv0, hit.uv1);
+Material material_at(SurfaceHit hit, Material untextured) {
+    Material m = textured_material(untextured, hit.uv0, hit.uv1);
     if (!hit.front_face && !material_thin_walled(m)) m.params.z = 1.0f / m.params.z;
     return m;
 }
@@ -164,8 +164,9 @@ void main() {
     if (entry == INVALID_INDEX) return;
     uint path = material_queue[entry];
     PathState state = paths[path];
-    SurfaceHit hit = surface_hit(state);
-    Material m = material_at(hit);
+    Material untextured;
+    SurfaceHit hit = surface_hit(state, untextured);
+    Material m = material_at(hit, untextured);
     vec3 wo = -state.direction.xyz;
     vec3 side_normal = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
     vec3 shading_normal = hit.front_face ? hit.shading_normal : -hit.shading_normal;
