@@ -54,13 +54,11 @@ SHARED_INLINE float ggx_thin_btdf(vec3 wo, vec3 wi, float alpha) {
 // D(h) G1(wo) G1(wi) |wo.h| |wi.h| / (|wo.z| |wi.z| (wo.h + eta wi.h)^2),
 // h the generalized half vector; zero where h does not refract wo into wi.
 SHARED_INLINE float ggx_refraction_btdf(vec3 wo, vec3 wi, float alpha, float eta) {
-    if (wo.z <= 0.0f || wi.z >= 0.0f) return 0.0f;
-    vec3 h = refraction_half_vector(wo, wi, eta);
-    float cos_o = dot(wo, h), cos_i = dot(wi, h);
-    if (cos_o <= 0.0f || cos_i >= 0.0f) return 0.0f;
-    float denominator = cos_o + eta * cos_i;
+    RefractionPair r = refraction_pair(wo, wi, eta);
+    if (!r.valid) return 0.0f;
     float masking = ggx_g1(wo, alpha) * ggx_g1(-wi, alpha);
-    return ggx_d(h, alpha) * masking * cos_o * -cos_i / (wo.z * -wi.z * denominator * denominator);
+    return ggx_d(r.h, alpha) * masking * r.cos_o * -r.cos_i /
+           (wo.z * -wi.z * r.denominator * r.denominator);
 }
 
 SHARED_END

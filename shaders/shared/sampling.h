@@ -228,16 +228,34 @@ SHARED_INLINE vec3 refraction_half_vector(vec3 wo, vec3 wi, float eta) {
     return h.z < 0.0f ? -h : h;
 }
 
+// A refraction pair wo (above) -> wi (below) seen through its microfacet normal h: the cosines
+// wo.h and wi.h and the Jacobian's denominator wo.h + eta wi.h. valid is false where the pair
+// is not a refraction about h (wo.h > 0 > wi.h fails, or either lies on the wrong side).
+struct RefractionPair {
+    vec3 h;
+    float cos_o;
+    float cos_i;
+    float denominator;
+    bool valid;
+};
+
+SHARED_INLINE RefractionPair refraction_pair(vec3 wo, vec3 wi, float eta) {
+    RefractionPair r;
+    r.h = refraction_half_vector(wo, wi, eta);
+    r.cos_o = dot(wo, r.h);
+    r.cos_i = dot(wi, r.h);
+    r.denominator = r.cos_o + eta * r.cos_i;
+    r.valid = wo.z > 0.0f && wi.z < 0.0f && r.cos_o > 0.0f && r.cos_i < 0.0f;
+    return r;
+}
+
 // The density of wi = refract_about(wo, h, eta) for h from sample_ggx_vndf, restricted to
 // wi.z < 0 (the refracted directions that stay above are rejected by the sampler):
 // D_wo(h) |dh/dwi| with the Jacobian of refraction eta^2 |wi.h| / (wo.h + eta wi.h)^2.
 SHARED_INLINE float ggx_refraction_pdf(vec3 wo, vec3 wi, float alpha, float eta) {
-    if (wo.z <= 0.0f || wi.z >= 0.0f) return 0.0f;
-    vec3 h = refraction_half_vector(wo, wi, eta);
-    float cos_o = dot(wo, h), cos_i = dot(wi, h);
-    if (cos_o <= 0.0f || cos_i >= 0.0f) return 0.0f;
-    float denominator = cos_o + eta * cos_i;
-    return ggx_vndf_pdf(wo, h, alpha) * eta * eta * -cos_i / (denominator * denominator);
+    RefractionPair r = refraction_pair(wo, wi, eta);
+    if (!r.valid) return 0.0f;
+    return ggx_vndf_pdf(wo, r.h, alpha) * eta * eta * -r.cos_i / (r.denominator * r.denominator);
 }
 
 // ---------------------------------------------------------------------------------------------

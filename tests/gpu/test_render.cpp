@@ -8,9 +8,9 @@
 #include <thread>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "host/output_exr.h"
 #include "support/run_vkskel.h"
@@ -18,7 +18,9 @@
 namespace vkskel::test {
 namespace {
 
-std::string cornell() { return std::string(VKSKEL_SCENES_DIR) + "/cornell-box.gltf"; }
+std::string cornell() {
+    return std::string(VKSKEL_SCENES_DIR) + "/cornell-box.gltf";
+}
 
 class SampleModel : public ::testing::TestWithParam<std::string> {};
 
@@ -44,8 +46,9 @@ INSTANTIATE_TEST_SUITE_P(Samples, SampleModel,
 
 TEST(Render, ExrAndStatsRecordTheRun) {
     TempDir dir;
-    RunResult run = run_vkskel("--scene " + cornell() + " --out " + dir.file("c.exr") + " --stats " +
-                               dir.file("s.json") + " --width 16 --spp 3 --seed 5 --quiet --sampling brdf");
+    RunResult run =
+        run_vkskel("--scene " + cornell() + " --out " + dir.file("c.exr") + " --stats " +
+                   dir.file("s.json") + " --width 16 --spp 3 --seed 5 --quiet --sampling brdf");
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     ImageMetadata meta;
     Image image = read_exr(dir.file("c.exr"), &meta);
@@ -67,7 +70,8 @@ TEST(Render, ExrAndStatsRecordTheRun) {
 TEST(Render, SkeletonLayerShowsTheNodes) {
     TempDir dir;
     std::string door = std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
-    RunResult run = run_vkskel("--scene " + door + " --out " + dir.file("g.exr") + " --width 32 --spp 1 --quiet");
+    RunResult run = run_vkskel("--scene " + door + " --out " + dir.file("g.exr") +
+                               " --width 32 --spp 1 --quiet");
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     Image guided = read_exr(dir.file("g.exr"));
     ASSERT_EQ(guided.skeleton.size(), guided.rgb.size());
@@ -75,7 +79,8 @@ TEST(Render, SkeletonLayerShowsTheNodes) {
     for (size_t i = 0; i < guided.skeleton.size(); i += 3)
         colours.insert({guided.skeleton[i], guided.skeleton[i + 1], guided.skeleton[i + 2]});
     EXPECT_GT(colours.size(), 3u);
-    run = run_vkskel("--scene " + door + " --out " + dir.file("b.exr") + " --width 32 --spp 1 --quiet --sampling brdf");
+    run = run_vkskel("--scene " + door + " --out " + dir.file("b.exr") +
+                     " --width 32 --spp 1 --quiet --sampling brdf");
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     EXPECT_TRUE(read_exr(dir.file("b.exr")).skeleton.empty());
 }
@@ -106,9 +111,10 @@ TEST(Render, EverySurfaceMapsToANode) {
 TEST(SkeletonCommand, WritesPlyVoidAndStats) {
     TempDir dir;
     std::string door = std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
-    RunResult run = run_vkskel("skeleton --scene " + door + " --voxels 48 --out " + dir.file("s.ply") +
-                                   " --void " + dir.file("v.raw") + " --stats " + dir.file("s.json"),
-                               false);
+    RunResult run =
+        run_vkskel("skeleton --scene " + door + " --voxels 48 --out " + dir.file("s.ply") +
+                       " --void " + dir.file("v.raw") + " --stats " + dir.file("s.json"),
+                   false);
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     std::ifstream ply(dir.file("s.ply"));
     std::string text((std::istreambuf_iterator<char>(ply)), {});
