@@ -43,7 +43,7 @@ target_link_libraries(vkskel_cli PRIVATE CLI11::CLI11)
 target_compile_definitions(vkskel_cli PRIVATE VKSKEL_VERSION="${PROJECT_VERSION}")
 
 # Vulkan: device, memory, pipelines, the wavefront renderer.
-vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp film.cpp
+vkskel_module(vkskel_vulkan device.cpp buffer.cpp pipeline.cpp upload.cpp wavefront.cpp kernel_timer.cpp film.cpp
               bvh_trace.cpp)
 target_link_libraries(vkskel_vulkan PUBLIC Vulkan::Vulkan vkskel_shaders vkskel_scene vkskel_bvh
                                            vkskel_gpu_scene vkskel_guide)

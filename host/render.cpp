@@ -23,10 +23,14 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-void on_interrupt(int) { g_interrupted = true; }
+void on_interrupt(int) {
+    g_interrupted = true;
+}
 
 // Seconds since `start` on the monotonic clock.
-double since(double start) { return monotonic_seconds() - start; }
+double since(double start) {
+    return monotonic_seconds() - start;
+}
 
 // The output path: --out, or <scene stem>.exr in the current directory.
 std::string output_path(const Options& options) {
@@ -45,21 +49,24 @@ void resolve_resolution(const Options& options, const Camera& camera, RenderSett
 
 RenderSettings make_settings(const Options& options, const Scene& scene) {
     RenderSettings settings;
-    if (!options.camera.empty()) settings.camera = choose_camera(scene, options.camera);
-    else settings.camera = scene.cameras.empty() ? default_camera(scene) : scene.cameras.front();
+    if (!options.camera.empty())
+        settings.camera = choose_camera(scene, options.camera);
+    else
+        settings.camera = scene.cameras.empty() ? default_camera(scene) : scene.cameras.front();
     resolve_resolution(options, settings.camera, settings);
     settings.seed = uint32_t(options.seed ^ (options.seed >> 32));
     settings.max_depth = options.max_depth;
     settings.nee = options.nee;
     settings.background =
         glm::vec3(options.background[0], options.background[1], options.background[2]);
+    settings.time_kernels = !options.stats.empty();
     return settings;
 }
 
 // Samples until the spp is reached, the time is up, or SIGINT; returns the samples taken and
 // sets when the first one was done.
-uint32_t render_samples(Wavefront& wavefront, const Options& options, const RenderSettings& settings,
-                        double start, double& first_sample_done) {
+uint32_t render_samples(Wavefront& wavefront, const Options& options,
+                        const RenderSettings& settings, double start, double& first_sample_done) {
     ProgressSettings ps;
     ps.pixels = uint64_t(settings.width) * settings.height;
     ps.spp = (options.spp_given || !options.time) ? options.spp : 0;
@@ -81,9 +88,13 @@ uint32_t render_samples(Wavefront& wavefront, const Options& options, const Rend
 
 }  // namespace
 
-void install_interrupt_handler() { std::signal(SIGINT, on_interrupt); }
+void install_interrupt_handler() {
+    std::signal(SIGINT, on_interrupt);
+}
 
-bool interrupt_requested() { return g_interrupted; }
+bool interrupt_requested() {
+    return g_interrupted;
+}
 
 // The probability of the skeleton lobe that --sampling skeleton uses: nearly all, but the BRDF
 // keeps covering the directions the lobe cannot reach, so the estimate stays unbiased.
@@ -123,7 +134,8 @@ RenderState open_render(const Options& options, const std::vector<std::string>& 
 
     if (options.sampling != "brdf") {
         state.settings.guide_options = guide_options(options, state.settings.camera);
-        state.guide = std::make_unique<Guide>(build_guide(state.scene, bvh, state.settings.guide_options));
+        state.guide =
+            std::make_unique<Guide>(build_guide(state.scene, bvh, state.settings.guide_options));
         state.settings.guide = state.guide.get();
     }
 
@@ -158,6 +170,7 @@ RunStats render_stats(const Options& options, const RenderState& state, uint32_t
         stats.seconds.importance = guide->seconds_importance;
         stats.skeleton = guide->stats;
     }
+    stats.kernel_seconds = state.wavefront->kernel_seconds();
     stats.rays = rays;
     stats.mrays_per_second =
         double(rays.extension + rays.shadow) / std::max(seconds_render, 1e-9) * 1e-6;

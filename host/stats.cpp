@@ -60,6 +60,11 @@ std::string to_json(const RunStats& stats) {
         json["rays"] = {{"extension", stats.rays->extension}, {"shadow", stats.rays->shadow}};
     put(json, "mrays_per_second", stats.mrays_per_second);
     if (stats.skeleton) json["skeleton"] = skeleton_json(*stats.skeleton);
+    if (!stats.kernel_seconds.empty()) {
+        Json kernels = Json::object();
+        for (const auto& [name, seconds] : stats.kernel_seconds) kernels[name] = seconds;
+        json["kernels"] = std::move(kernels);
+    }
     // Invalid UTF-8 (a scene path, a device name) is replaced rather than thrown on.
     return json.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vkskel {
 
@@ -47,6 +49,8 @@ struct RunStats {
     std::optional<RayCounts> rays;
     std::optional<double> mrays_per_second;
     std::optional<SkeletonStats> skeleton;
+    // Device seconds per wavefront kernel ("kernels"; omitted when empty).
+    std::vector<std::pair<std::string, double>> kernel_seconds;
 };
 
 // The stats as one JSON object (pretty-printed, keys in DESIGN.md order, ending in a newline).

@@ -16,7 +16,8 @@ const std::vector<std::string> KERNELS = {"wf_camera", "wf_queue_args", "wf_inte
 // Storage buffers but for the BVH and the images, read through texel buffers (vector fetches
 // on lavapipe).
 std::vector<vk::DescriptorType> binding_types() {
-    std::vector<vk::DescriptorType> types(shared::BINDING_COUNT, vk::DescriptorType::eStorageBuffer);
+    std::vector<vk::DescriptorType> types(shared::BINDING_COUNT,
+                                          vk::DescriptorType::eStorageBuffer);
     types[shared::BINDING_BVH_NODES] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_BVH_TRIANGLES] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
@@ -43,9 +44,10 @@ void barrier(vk::CommandBuffer cmd) {
     vk::MemoryBarrier memory(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferWrite,
                              vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite |
                                  vk::AccessFlagBits::eIndirectCommandRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer,
-                        vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eDrawIndirect,
-                        {}, memory, {}, {});
+    cmd.pipelineBarrier(
+        vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer,
+        vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eDrawIndirect, {},
+        memory, {}, {});
 }
 
 }  // namespace
@@ -96,10 +98,14 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
     m_command_pool = vk::raii::CommandPool(
-        device.device(), {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
+        device.device(),
+        {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
     m_commands = vk::raii::CommandBuffers(device.device(),
                                           {*m_command_pool, vk::CommandBufferLevel::ePrimary, 1});
     m_fence = vk::raii::Fence(device.device(), vk::FenceCreateInfo{});
+    // Per wave: the camera, at most 7 dispatches per bounce, the film.
+    if (settings.time_kernels)
+        m_timer = std::make_unique<KernelTimer>(device, 7 * (settings.max_depth + 1) + 2);
     // Clear the film and every counter once, before the first sample.
     device.submit_and_wait([&](vk::CommandBuffer cmd) {
         m_film.record_clear(cmd);
@@ -126,6 +132,7 @@ void Wavefront::render_pixels(uint32_t sample_index, uint32_t first_pixel, uint3
     m_device.queue().submit(vk::SubmitInfo({}, {}, cmd), *m_fence);
     if (m_device.device().waitForFences(*m_fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
         throw Error("vkWaitForFences failed");
+    if (m_timer) m_timer->collect();
 }
 
 void Wavefront::set_view(const Camera& camera, bool nee) {
@@ -141,16 +148,17 @@ void Wavefront::clear_film() {
 }
 
 void Wavefront::record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t wave_size,
-                            uint32_t sample_index) const {
+                            uint32_t sample_index) {
     WavefrontPush push{};
     push.wave_start = wave_start;
     push.wave_size = wave_size;
     push.sample_index = sample_index;
-    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0,
-                           m_kernels.set(), {});
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(),
+                           {});
     barrier(cmd);
     cmd.fillBuffer(m_queues.handle(), 0, offsetof(shared::Queues, dispatch), 0);
     barrier(cmd);
+    if (m_timer) m_timer->begin(cmd);
     // Camera rays fill the ray queue; then one pass of the kernel sequence per bounce; the
     // last vertex only collects emission.
     dispatch(cmd, "wf_camera", push, groups_for(wave_size));
@@ -165,7 +173,7 @@ void Wavefront::record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t
                         {}, to_host, {}, {});
 }
 
-void Wavefront::record_bounce(vk::CommandBuffer cmd, WavefrontPush push, bool shade) const {
+void Wavefront::record_bounce(vk::CommandBuffer cmd, WavefrontPush push, bool shade) {
     queue_args(cmd, push, 1u << shared::QUEUE_RAY);
     dispatch_queue(cmd, "wf_intersect", push, shared::QUEUE_RAY);
     barrier(cmd);
@@ -178,7 +186,7 @@ void Wavefront::record_bounce(vk::CommandBuffer cmd, WavefrontPush push, bool sh
 }
 
 // Snapshots the counts of the queues in `mask`, resets them and writes their dispatch sizes.
-void Wavefront::queue_args(vk::CommandBuffer cmd, WavefrontPush push, uint32_t mask) const {
+void Wavefront::queue_args(vk::CommandBuffer cmd, WavefrontPush push, uint32_t mask) {
     push.queue_mask = mask;
     barrier(cmd);
     dispatch(cmd, "wf_queue_args", push, 1);
@@ -186,18 +194,26 @@ void Wavefront::queue_args(vk::CommandBuffer cmd, WavefrontPush push, uint32_t m
 }
 
 void Wavefront::dispatch(vk::CommandBuffer cmd, const char* kernel, const WavefrontPush& push,
-                         uint32_t groups) const {
+                         uint32_t groups) {
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, m_kernels.pipeline(kernel));
-    cmd.pushConstants<WavefrontPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+    cmd.pushConstants<WavefrontPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0,
+                                     push);
     cmd.dispatch(groups, 1, 1);
+    if (m_timer) m_timer->end_of(cmd, kernel);
 }
 
-void Wavefront::dispatch_queue(vk::CommandBuffer cmd, const char* kernel,
-                               const WavefrontPush& push, uint32_t queue) const {
+void Wavefront::dispatch_queue(vk::CommandBuffer cmd, const char* kernel, const WavefrontPush& push,
+                               uint32_t queue) {
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, m_kernels.pipeline(kernel));
-    cmd.pushConstants<WavefrontPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+    cmd.pushConstants<WavefrontPush>(m_kernels.layout(), vk::ShaderStageFlagBits::eCompute, 0,
+                                     push);
     vk::DeviceSize offset = offsetof(shared::Queues, dispatch) + queue * sizeof(glm::uvec4);
     cmd.dispatchIndirect(m_queues.handle(), offset);
+    if (m_timer) m_timer->end_of(cmd, kernel);
+}
+
+std::vector<std::pair<std::string, double>> Wavefront::kernel_seconds() const {
+    return m_timer ? m_timer->seconds() : std::vector<std::pair<std::string, double>>{};
 }
 
 RayCounts Wavefront::ray_counts() const {

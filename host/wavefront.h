@@ -8,6 +8,7 @@
 #include "host/buffer.h"
 #include "host/film.h"
 #include "host/guide.h"
+#include "host/kernel_timer.h"
 #include "host/pipeline.h"
 #include "host/stats.h"
 #include "host/upload.h"
@@ -22,9 +23,10 @@ struct RenderSettings {
     bool nee = true;
     glm::vec3 background{0.0f};  // radiance of the rays that escape (--background)
     Camera camera;
-    uint32_t pool_paths = 0;  // 0: as many as the device's storage-buffer range allows
+    uint32_t pool_paths = 0;       // 0: as many as the device's storage-buffer range allows
     const Guide* guide = nullptr;  // skeleton guidance, or none (BRDF sampling)
     GuideOptions guide_options;
+    bool time_kernels = false;  // device seconds per kernel (timestamp queries)
 };
 
 class Wavefront {
@@ -49,16 +51,18 @@ public:
 
     const Film& film() const { return m_film; }
     RayCounts ray_counts() const;
+    // Device seconds per kernel so far; empty unless settings().time_kernels.
+    std::vector<std::pair<std::string, double>> kernel_seconds() const;
 
 private:
     void record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t wave_size,
-                     uint32_t sample_index) const;
-    void record_bounce(vk::CommandBuffer cmd, shared::WavefrontPush push, bool shade) const;
+                     uint32_t sample_index);
+    void record_bounce(vk::CommandBuffer cmd, shared::WavefrontPush push, bool shade);
     void dispatch(vk::CommandBuffer cmd, const char* kernel, const shared::WavefrontPush& push,
-                  uint32_t groups) const;
+                  uint32_t groups);
     void dispatch_queue(vk::CommandBuffer cmd, const char* kernel,
-                        const shared::WavefrontPush& push, uint32_t queue) const;
-    void queue_args(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t mask) const;
+                        const shared::WavefrontPush& push, uint32_t queue);
+    void queue_args(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t mask);
 
     const Device& m_device;
     RenderSettings m_settings;
@@ -70,6 +74,7 @@ private:
     vk::raii::CommandPool m_command_pool{nullptr};
     vk::raii::CommandBuffers m_commands{nullptr};
     vk::raii::Fence m_fence{nullptr};
+    std::unique_ptr<KernelTimer> m_timer;  // null unless settings.time_kernels
 };
 
 // The camera as the kernels see it, for an image of width x height.

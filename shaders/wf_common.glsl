@@ -141,8 +141,9 @@ void triangle_positions(uint triangle, OUT(vec3) p0, OUT(vec3) p1, OUT(vec3) p2)
 struct SurfaceHit {
     vec3 position;
     vec3 geometric_normal;  // unit, on the counter-clockwise (front) side
-    vec3 shading_normal;    // interpolated (normal-mapped), unit, on the side of geometric_normal
     bool front_face;        // the ray arrived on the front side
+    uint triangle;
+    vec2 barycentrics;
     uint material;
     uint light;             // emissive triangle index, or INVALID_INDEX
     vec2 uv0;               // TEXCOORD_0
@@ -180,8 +181,15 @@ SurfaceHit surface_hit(PathState state, out Material m) {
     m = materials[hit.material];
     hit.uv0 = triangle_uv0(triangle, b);
     hit.uv1 = material_uv1(m, triangle, b);
-    hit.shading_normal = shading_normal_of(triangle, b, m, hit.uv0, hit.uv1, hit.geometric_normal);
+    hit.triangle = triangle;
+    hit.barycentrics = b;
     return hit;
+}
+
+// The hit's shading normal (interpolated, normal-mapped), unit, on the side of its geometric
+// normal; m is the hit's material. Only the kernels that shade pay for it.
+vec3 shading_normal_at(SurfaceHit hit, Material m) {
+    return shading_normal_of(hit.triangle, hit.barycentrics, m, hit.uv0, hit.uv1, hit.geometric_normal);
 }
 
 // The skeleton node of the first void voxel off the surface, on the side the ray came from; -1

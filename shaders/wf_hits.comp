@@ -30,7 +30,7 @@ void record_first_hit(uint path, SurfaceHit hit, Material m, float distance) {
     paths[path].albedo = vec4(albedo, distance);
     vec3 side = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
     float node = float(guide_node(hit.position, side) + 1);
-    paths[path].normal = vec4(hit.shading_normal, node);
+    paths[path].normal = vec4(shading_normal_at(hit, m), node);
 }
 
 // Absorption inside a volume (KHR_materials_volume) along the segment that ends on its surface

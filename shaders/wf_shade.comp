@@ -169,7 +169,8 @@ void main() {
     Material m = material_at(hit, untextured);
     vec3 wo = -state.direction.xyz;
     vec3 side_normal = hit.front_face ? hit.geometric_normal : -hit.geometric_normal;
-    vec3 shading_normal = hit.front_face ? hit.shading_normal : -hit.shading_normal;
+    vec3 interpolated = shading_normal_at(hit, untextured);
+    vec3 shading_normal = hit.front_face ? interpolated : -interpolated;
     Frame frame = frame_from_normal(shading_normal);
     vec3 wo_local = frame_to_local(frame, wo);
     vec3 throughput = state.throughput.rgb;

@@ -65,6 +65,28 @@ TEST(Render, ExrAndStatsRecordTheRun) {
     EXPECT_TRUE(stats["device"].contains("name"));
 }
 
+// --stats times every kernel on the device: each of the wavefront's kernels ran, and together
+// they take most of the render's wall time and no more than all of it.
+TEST(Render, StatsTimeEveryKernel) {
+    TempDir dir;
+    RunResult run =
+        run_vkskel("--scene " + cornell() + " --out " + dir.file("c.exr") + " --stats " +
+                   dir.file("s.json") + " --width 64 --spp 4 --quiet --sampling brdf");
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    auto stats = nlohmann::json::parse(std::ifstream(dir.file("s.json")));
+    ASSERT_TRUE(stats.contains("kernels"));
+    double sum = 0;
+    for (const char* kernel : {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits", "wf_shade",
+                               "wf_shadow", "wf_film"}) {
+        ASSERT_TRUE(stats["kernels"].contains(kernel)) << kernel;
+        EXPECT_GT(stats["kernels"][kernel].get<double>(), 0.0) << kernel;
+        sum += stats["kernels"][kernel].get<double>();
+    }
+    const double render = stats["seconds"]["render"].get<double>();
+    EXPECT_LE(sum, render * 1.01);
+    EXPECT_GE(sum, render * 0.3);
+}
+
 // The skeleton layer shows, per pixel, the node its first hit maps to: several nodes over the
 // door scene with guidance, no layer without it.
 TEST(Render, SkeletonLayerShowsTheNodes) {
