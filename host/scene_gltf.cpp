@@ -561,18 +561,69 @@ std::vector<glm::vec4> tangent_attribute(const tinygltf::Model& model, const tin
     return tangents;
 }
 
-// Tangents from the uv set of the material's normal texture; none without a normal texture.
-std::vector<glm::vec4> generated_tangents(const Primitive& p,
-                                          const std::vector<Material>& materials,
-                                          MemoryBudget& budget) {
-    if (p.material >= materials.size() || !materials[p.material].normal_texture.present())
-        return {};
+// Appends a copy of element v to an attribute that the primitive has.
+template <class V>
+void append_copy(std::vector<V>& attribute, uint32_t v) {
+    if (attribute.empty()) return;
+    const V copy = attribute[v];
+    attribute.push_back(copy);
+}
+
+// The vertex for a corner of vertex v that has `tangent`: v, or the copy of v with that tangent
+// (the copies of v are chained through `next`), or a new copy where none has it yet.
+uint32_t vertex_with_tangent(Primitive& p, uint32_t v, glm::vec4 tangent,
+                             std::vector<uint32_t>& next, const std::string& what,
+                             MemoryBudget& budget) {
+    constexpr uint32_t none = std::numeric_limits<uint32_t>::max();
+    uint32_t last = v;
+    for (uint32_t u = v; u != none; last = u, u = next[u])
+        if (p.tangents[u] == tangent) return u;
+    if (p.positions.size() >= none)
+        throw Error(what + " has too many vertices once split along its tangent seams");
+    // A new vertex: position, normal, two uvs, tangent and its link in the chain.
+    budget.take(1, 12 + 12 + 8 + 8 + 16 + 4, what + " vertices split for tangents");
+    const uint32_t copy = uint32_t(p.positions.size());
+    append_copy(p.positions, v);
+    append_copy(p.normals, v);
+    append_copy(p.uvs, v);
+    append_copy(p.uvs1, v);
+    p.tangents.push_back(tangent);
+    next.push_back(none);
+    next[last] = copy;
+    return copy;
+}
+
+// Gives every corner its own tangent: a vertex whose corners disagree (on a uv seam or a mirror
+// line) is copied once per further tangent and those corners moved to the copies.
+void split_by_tangent(Primitive& p, const std::vector<glm::vec4>& corner_tangents,
+                      const std::string& what, MemoryBudget& budget) {
+    const size_t vertices = p.positions.size();
+    budget.take(vertices, 16 + 4 + 1, what + " tangents");
+    p.tangents.assign(vertices, glm::vec4(0.0f));
+    std::vector<uint32_t> next(vertices, std::numeric_limits<uint32_t>::max());
+    std::vector<bool> seen(vertices, false);
+    for (size_t c = 0; c < p.corners.size(); ++c) {
+        const uint32_t v = p.corners[c];
+        if (!seen[v]) {
+            seen[v] = true;
+            p.tangents[v] = corner_tangents[c];
+        } else {
+            p.corners[c] = vertex_with_tangent(p, v, corner_tangents[c], next, what, budget);
+        }
+    }
+}
+
+// Tangents from the uv set of the material's normal texture (MikkTSpace, per corner, vertices
+// split where they differ); none without a normal texture.
+void add_generated_tangents(Primitive& p, const std::vector<Material>& materials,
+                            const std::string& what, MemoryBudget& budget) {
+    if (p.material >= materials.size() || !materials[p.material].normal_texture.present()) return;
     const std::vector<glm::vec2>& uvs =
         materials[p.material].normal_texture.texcoord == 1 ? p.uvs1 : p.uvs;
-    if (uvs.empty()) return {};
-    // The tangents and three accumulators of doubles per vertex.
-    budget.take(p.positions.size(), 16 + 3 * 24, "generated tangents");
-    return generate_tangents(p.positions, p.normals, uvs, p.corners);
+    if (uvs.empty()) return;
+    budget.take(p.corners.size(), kTangentBytesPerCorner, what + " generated tangents");
+    budget.take(p.positions.size(), kTangentBytesPerVertex, what + " generated tangents");
+    split_by_tangent(p, generate_tangents(p.positions, p.normals, uvs, p.corners), what, budget);
 }
 
 // Decodes one primitive; nullopt for the skipped kinds (points, lines, no POSITION).
@@ -607,7 +658,7 @@ std::optional<Primitive> decode_primitive(const tinygltf::Model& model,
     out.corners =
         triangle_corners(mode, vertex_list(model, p, vertices, what, budget), what, budget);
     out.tangents = tangent_attribute(model, p, vertices, what, budget);
-    if (out.tangents.empty()) out.tangents = generated_tangents(out, materials, budget);
+    if (out.tangents.empty()) add_generated_tangents(out, materials, what, budget);
     if (!p.targets.empty()) ++skipped.morph_targets;
     return out;
 }

@@ -9,16 +9,29 @@
 
 namespace vkskel {
 
-// Per-vertex tangents of an indexed triangle list (3 corners per triangle) from one uv set:
-// each triangle's unit dP/du and dP/dv, weighted by its angle at the vertex, summed over the
-// triangles that share the vertex index; w from the handedness of (normal, dP/du, dP/dv). The
-// vertex normal is `normals[v]` where given, else the angle-weighted face normal. vec4(0) where
-// no triangle at the vertex has a usable uv parametrisation. xyz is orthogonalised to the vertex
-// normal (and again by world_tangent, to the normal the triangle ends up with).
+// Per-corner tangents (3 corners per triangle) by the MikkTSpace algorithm (M. Mikkelsen,
+// "Simulation of Wrinkled Surfaces Revisited", 2008), which glTF 2.0 recommends where TANGENT is
+// missing:
+// - corners with equal (position, normal, uv) are one vertex, however the file indexes them;
+// - each triangle has its unit dP/du and an orientation, from the sign of its uv area; a triangle
+//   without usable uv derivatives takes the orientation of the first group that reaches it;
+// - around a vertex, triangles joined by shared edges and of one orientation form a group (a
+//   mirror line or uv seam splits the vertex); the group's tangent is the sum of its triangles'
+//   dP/du, each projected onto the plane of the vertex normal, normalised and weighted by the
+//   corner's angle in that plane; w = +1 where the uv map keeps the orientation (the signed
+//   (u, -v) area of the counter-clockwise triangle is positive), -1 where it mirrors;
+// - a triangle with two corners at one position copies, per corner, the tangent of a good corner
+//   of the same vertex.
+// The normal of a corner is `normals[v]` where given and not zero, else the triangle's face
+// normal. vec4(0) where no usable tangent exists (world_tangent then picks any).
 std::vector<glm::vec4> generate_tangents(const std::vector<glm::vec3>& positions,
                                          const std::vector<glm::vec3>& normals,
                                          const std::vector<glm::vec2>& uvs,
                                          const std::vector<uint32_t>& corners);
+
+// Bytes that generate_tangents holds at most per corner and per vertex, for memory budgets.
+inline constexpr uint64_t kTangentBytesPerCorner = 128;
+inline constexpr uint64_t kTangentBytesPerVertex = 4;
 
 // A unit vector orthogonal to the unit vector n (Duff et al. 2017, "Building an Orthonormal
 // Basis, Revisited").
