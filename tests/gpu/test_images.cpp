@@ -26,7 +26,6 @@ std::string scene_path(const std::string& name) {
     return std::string(VKSKEL_SCENES_DIR) + "/" + name + ".gltf";
 }
 
-
 Render reference(const std::string& name) {
     return read_render(std::string(VKSKEL_TEST_DATA) + "/references/" + name + ".exr");
 }
@@ -72,25 +71,26 @@ TEST_P(SceneImage, MatchesReference) {
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SceneImage, ::testing::ValuesIn(SCENES),
-                         [](const auto& info) {
-                             std::string name = info.param;
-                             for (char& c : name)
-                                 if (c == '-') c = '_';
-                             return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneImage, ::testing::ValuesIn(SCENES), [](const auto& info) {
+    std::string name = info.param;
+    for (char& c : name)
+        if (c == '-') c = '_';
+    return name;
+});
 
 TEST(ImageTest, EmissionScaledBy105Fails) {
     TempDir dir;
     std::string scaled = scaled_emission_copy(dir, "cornell-box", 1.05);
-    Comparison c = compare(render(dir, scaled, "--sampling brdf --seed 7 --spp 64"), reference("cornell-box"));
+    Comparison c =
+        compare(render(dir, scaled, "--sampling brdf --seed 7 --spp 64"), reference("cornell-box"));
     EXPECT_LT(c.p_value, ALPHA) << c.describe();
 }
 
 TEST(ImageTest, NeeOffAgreesWithReference) {
     TempDir dir;
-    Comparison c = compare(render(dir, scene_path("cornell-box"), "--sampling brdf --seed 11 --no-nee --spp 256"),
-                           reference("cornell-box"), TestVariance::own);
+    Comparison c = compare(
+        render(dir, scene_path("cornell-box"), "--sampling brdf --seed 11 --no-nee --spp 256"),
+        reference("cornell-box"), TestVariance::own);
     EXPECT_GT(c.p_value, ALPHA) << c.describe();
 }
 
@@ -103,11 +103,12 @@ TEST(ImageTest, SameSeedSameImage) {
     EXPECT_NE(a.rgb, c.rgb);
 }
 
-// Skeleton guidance changes the noise, never the expectation: --sampling mis on every scene,
-// and --sampling skeleton and NEE off where their noise is tame enough for a short render,
-// converge to the BRDF-sampled reference. (The skeleton alone leaves only 5% to the BRDF, so in
-// the indirectly lit scenes its rare BRDF-found paths are fireflies that a test of this length
-// cannot average out; the analytic tests cover it exactly.)
+// Skeleton guidance changes the noise, never the expectation: --sampling mis and --sampling
+// skeleton on every scene, and NEE off where the noise is tame enough for a short render,
+// converge to the BRDF-sampled reference. (Without NEE the door's and
+// corridor's small lights are found by BRDF sampling alone: even --sampling brdf --no-nee fails
+// this comparison there at 256 spp, chi2 749 and 430 on 192 dof, from fireflies. The analytic
+// tests cover NEE off exactly.)
 struct Strategy {
     std::string scene, options;
 };
@@ -118,15 +119,15 @@ TEST_P(GuidedImage, AgreesWithBrdfReference) {
     TempDir dir;
     const Strategy& s = GetParam();
     std::string options = s.options + " --seed 13 --spp " + test_spp(s.scene);
-    Comparison c = compare(render(dir, scene_path(s.scene), options), reference(s.scene), TestVariance::own);
+    Comparison c =
+        compare(render(dir, scene_path(s.scene), options), reference(s.scene), TestVariance::own);
     EXPECT_GT(c.p_value, ALPHA) << s.scene << " " << s.options << ": " << c.describe();
 }
 
 std::vector<Strategy> strategies() {
     std::vector<Strategy> all;
     for (const auto& scene : SCENES) all.push_back({scene, "--sampling mis"});
-    all.push_back({"cornell-box", "--sampling skeleton"});
-    all.push_back({"glossy", "--sampling skeleton"});
+    for (const auto& scene : SCENES) all.push_back({scene, "--sampling skeleton"});
     all.push_back({"cornell-box", "--sampling mis --no-nee"});
     all.push_back({"glossy", "--sampling mis --no-nee"});
     return all;
