@@ -24,12 +24,13 @@ r = sec["render"]
 print(json.dumps({"scene": sys.argv[2], "width": s["width"], "height": s["height"], "spp": s["spp"],
   "seconds": round(r, 3), "mrays_extension": round(s["rays"]["extension"] / r * 1e-6, 3),
   "mrays_shadow": round(s["rays"]["shadow"] / r * 1e-6, 3),
-  "first_sample_seconds": round(sec["first_sample"], 3), "device": s["device"]["name"]}))
+  "first_sample_seconds": round(sec["first_sample"], 3), "device": s["device"]["name"],
+  "kernel_seconds": {k: round(v, 3) for k, v in s.get("kernels", {}).items()}}))
 PY
 )
   if [[ -z "$line" ]]; then echo "bench: python3 is needed to read $out/$scene.json" >&2; exit 1; fi
   json_lines+=("$line")
-  python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print("%-12s %9s %5d %9.2f %10.2f %10.2f %12.2f  %s" % (d["scene"], "%dx%d" % (d["width"], d["height"]), d["spp"], d["seconds"], d["mrays_extension"], d["mrays_shadow"], d["first_sample_seconds"], d["device"]))' "$line"
+  python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print("%-12s %9s %5d %9.2f %10.2f %10.2f %12.2f  %s" % (d["scene"], "%dx%d" % (d["width"], d["height"]), d["spp"], d["seconds"], d["mrays_extension"], d["mrays_shadow"], d["first_sample_seconds"], d["device"])); k = d["kernel_seconds"]; print("%12s kernels: %s" % ("", "  ".join("%s %.0f%%" % (n[3:], 100 * v / d["seconds"]) for n, v in k.items())))' "$line"
 done
 
 echo
