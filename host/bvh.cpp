@@ -107,36 +107,80 @@ uint32_t leaf_ref(uint32_t first, uint32_t count) {
     return shared::BVH_LEAF_BIT | count << shared::BVH_LEAF_COUNT_SHIFT | first;
 }
 
-// Collapses the binary tree into 4-wide nodes: each takes its binary node's grandchildren
-// (or a child itself where that is a leaf), so the wide tree is half as deep.
+// Collapses the binary tree into 4-wide nodes. Each takes its binary node's two children and
+// then, while there is room, replaces the interior child of largest surface area by its two
+// children, so a node has room left only when all its children are leaves and the tree is
+// shallow; a child is opened first wherever keeping it would let the wide tree grow deeper
+// than kMaxWideDepth (collapsing by grandchildren from there on must still fit).
 class Collapser {
 public:
-    explicit Collapser(const std::vector<sah::Node>& binary) : m_binary(binary) {}
+    explicit Collapser(const std::vector<sah::Node>& binary);
 
-    // Emits the 4-wide node for binary interior node `node`; returns its index.
-    uint32_t collapse(uint32_t node);
+    // Emits the 4-wide node for binary interior node `node` at wide depth `depth`; returns its
+    // index.
+    uint32_t collapse(uint32_t node, uint32_t depth);
     // A single 4-wide node holding one leaf (or nothing, for an empty scene).
     void single_leaf(const sah::Node& leaf);
     std::vector<BvhNode>& nodes() { return m_nodes; }
 
 private:
+    // The binary node's interior levels below it: 0 when both children are leaves.
+    uint32_t measure_height(uint32_t node);
+    std::array<uint32_t, 4> choose_children(uint32_t node, uint32_t depth, uint32_t& count) const;
+    // Whether an interior binary node may become a wide node at this depth: collapsing it by
+    // grandchildren from there on stays within kMaxWideDepth.
+    bool fits(uint32_t node, uint32_t depth) const {
+        return depth + m_height[node] / 2 <= kMaxWideDepth;
+    }
+
     const std::vector<sah::Node>& m_binary;
+    std::vector<uint32_t> m_height;
     std::vector<BvhNode> m_nodes;
 };
 
-uint32_t Collapser::collapse(uint32_t node) {
-    // Up to four children: the grandchildren, or a child that is a leaf.
-    std::array<uint32_t, 4> children{};
-    uint32_t count = 0;
-    for (uint32_t child : {m_binary[node].first_or_left, m_binary[node].right}) {
-        const sah::Node& c = m_binary[child];
-        if (c.leaf()) {
-            children[count++] = child;
-        } else {
-            children[count++] = c.first_or_left;
-            children[count++] = c.right;
+Collapser::Collapser(const std::vector<sah::Node>& binary)
+    : m_binary(binary), m_height(binary.size(), 0) {
+    // Children come after their parent in the binary array, so one backward pass suffices.
+    for (size_t i = binary.size(); i-- > 0;) measure_height(uint32_t(i));
+}
+
+uint32_t Collapser::measure_height(uint32_t node) {
+    const sah::Node& n = m_binary[node];
+    if (n.leaf()) return 0;
+    const sah::Node& left = m_binary[n.first_or_left];
+    const sah::Node& right = m_binary[n.right];
+    uint32_t below = 0;
+    if (!left.leaf()) below = std::max(below, m_height[n.first_or_left] + 1);
+    if (!right.leaf()) below = std::max(below, m_height[n.right] + 1);
+    m_height[node] = below;
+    return below;
+}
+
+std::array<uint32_t, 4> Collapser::choose_children(uint32_t node, uint32_t depth,
+                                                   uint32_t& count) const {
+    std::array<uint32_t, 4> children{m_binary[node].first_or_left, m_binary[node].right};
+    count = 2;
+    // Open the child that must be opened, else the largest; leaves stay.
+    while (count < 4) {
+        int pick = -1;
+        float pick_area = -1.0f;
+        for (uint32_t c = 0; c < count; ++c) {
+            const sah::Node& child = m_binary[children[c]];
+            if (child.leaf()) continue;
+            float area = fits(children[c], depth + 1) ? child.box.half_area() : FLT_MAX;
+            if (area > pick_area) pick = int(c), pick_area = area;
         }
+        if (pick < 0) break;
+        const sah::Node& open = m_binary[children[pick]];
+        children[pick] = open.first_or_left;
+        children[count++] = open.right;
     }
+    return children;
+}
+
+uint32_t Collapser::collapse(uint32_t node, uint32_t depth) {
+    uint32_t count = 0;
+    std::array<uint32_t, 4> children = choose_children(node, depth, count);
     // Quantise their padded bounds, then recurse into the interior ones.
     uint32_t index = uint32_t(m_nodes.size());
     m_nodes.push_back(BvhNode{});
@@ -146,8 +190,8 @@ uint32_t Collapser::collapse(uint32_t node) {
     for (uint32_t c = 0; c < count; ++c) {
         const sah::Node& child = m_binary[children[c]];
         grid.set_child(wide, c, padded(child.box));
-        wide.children[c] =
-            child.leaf() ? leaf_ref(child.first_or_left, child.count) : collapse(children[c]);
+        wide.children[c] = child.leaf() ? leaf_ref(child.first_or_left, child.count)
+                                        : collapse(children[c], depth + 1);
     }
     // Unused slots: empty leaves with a point box at the origin of the grid.
     for (uint32_t c = count; c < 4; ++c) wide.children[c] = leaf_ref(0, 0);
@@ -190,7 +234,7 @@ Bvh build_bvh(std::span<const glm::vec3> positions) {
     if (root.leaf() || count == 0)
         collapser.single_leaf(root);
     else
-        collapser.collapse(tree.root);
+        collapser.collapse(tree.root, 0);
     Bvh bvh;
     bvh.nodes = std::move(collapser.nodes());
 

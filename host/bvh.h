@@ -12,8 +12,10 @@
 
 namespace vkskel {
 
-// The most triangles in one leaf; the SAH makes most leaves smaller.
-inline constexpr uint32_t kBvhMaxLeafSize = 8;
+// The most triangles in one leaf; the SAH makes most leaves smaller. Three, not more: a SIMD
+// machine that runs loops under a mask (lavapipe) tests as many triangles as the largest leaf
+// among its lanes, and the long quads of walls made leaves of four that most rays test in full.
+inline constexpr uint32_t kBvhMaxLeafSize = 3;
 
 struct Ray {
     glm::vec3 origin{0.0f};

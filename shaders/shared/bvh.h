@@ -106,6 +106,16 @@ struct BvhTracePush {
     uint ray_count;
 };
 
+// A node's grid and its children's planes in the order a ray meets them: per axis, byte c of
+// near (far) is child c's plane that the ray crosses first (last): the min corner's where the
+// direction is positive, the max corner's where it is negative.
+struct BvhNodePlanes {
+    vec3 origin;
+    vec3 scale;
+    uvec3 near;
+    uvec3 far;
+};
+
 // A ray prepared for traversal: slab-test reciprocals and the watertight test's shear.
 struct BvhRayState {
     vec3 origin;
@@ -226,18 +236,6 @@ BVH_INLINE BvhRayState bvh_ray_state(BvhRay ray) {
     return r;
 }
 
-// Slab test against [lo, hi] within [r.tmin, tmax]; entry is where the ray enters the box.
-BVH_INLINE bool bvh_box_hit(vec3 lo, vec3 hi, BvhRayState r, float tmax, OUT(float) entry) {
-    vec3 t0 = (lo - r.origin) * r.inv_direction;
-    vec3 t1 = (hi - r.origin) * r.inv_direction;
-    vec3 tn = min(t0, t1);
-    vec3 tf = max(t0, t1);
-    float t_enter = max(max(tn.x, tn.y), max(tn.z, r.tmin));
-    float t_exit = min(min(tf.x, tf.y), tf.z) * BVH_SLAB_SLACK;
-    entry = t_enter;
-    return t_enter <= min(t_exit, tmax);
-}
-
 // The grid spacing of a node's quantised bounds, per axis.
 BVH_INLINE vec3 bvh_node_scale(uint exponents) {
     return vec3(uintBitsToFloat((exponents & 0xffu) << 23),
@@ -252,13 +250,18 @@ BVH_INLINE void bvh_child_bounds(BvhNode node, vec3 scale, uint c, OUT(vec3) lo,
     hi = node.origin + vec3((uvec3(node.hi) >> shift) & 0xffu) * scale;
 }
 
-// Slab test against child c's bounds.
-BVH_INLINE bool bvh_child_hit(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax,
-                              OUT(float) entry) {
-    vec3 lo;
-    vec3 hi;
-    bvh_child_bounds(node, scale, c, lo, hi);
-    return bvh_box_hit(lo, hi, r, tmax, entry);
+// The node's planes ordered for the ray: one select per axis serves all four children, and the
+// slab test needs no min/max to order each child's two distances.
+BVH_INLINE BvhNodePlanes bvh_node_planes(BvhNode node, BvhRayState r) {
+    BvhNodePlanes p;
+    p.origin = node.origin;
+    p.scale = bvh_node_scale(node.exponents);
+    bvec3 positive = greaterThanEqual(r.inv_direction, vec3(0.0f));
+    p.near = uvec3(positive.x ? node.lo.x : node.hi.x, positive.y ? node.lo.y : node.hi.y,
+                   positive.z ? node.lo.z : node.hi.z);
+    p.far = uvec3(positive.x ? node.hi.x : node.lo.x, positive.y ? node.hi.y : node.lo.y,
+                  positive.z ? node.hi.z : node.lo.z);
+    return p;
 }
 
 BVH_INLINE bool bvh_is_leaf(uint ref) {
@@ -295,26 +298,31 @@ BVH_INLINE bool bvh_triangle_hit(BvhTriangle tri, BvhRayState r, float tmax, OUT
     return true;
 }
 
-// Intersects the triangles [first, first + count); any_hit stops at the first one found.
+// Intersects the triangles [first, first + count), count >= 1; any_hit stops at the first one
+// found. The test comes before the loop condition: on SIMD machines that run loops under a
+// mask, a loop that tests first runs one more (masked-off) iteration.
 BVH_INLINE bool bvh_leaf_hit(BVH_PARAM uint first, uint count, BvhRayState r, bool any_hit,
                              INOUT(BvhHit) hit) {
     bool found = false;
-    for (uint i = first; i < first + count; ++i) {
+    uint i = first;
+    do {
         BvhTriangle triangle = BVH_TRIANGLE(i);
         float t;
         vec2 barycentrics;
-        if (!bvh_triangle_hit(triangle, r, hit.t, t, barycentrics)) continue;
+        bool accept = bvh_triangle_hit(triangle, r, hit.t, t, barycentrics);
 #ifdef BVH_ALPHA_ACCEPT
         // An alpha-tested triangle may let the ray through.
         bool alpha_tested = (floatBitsToUint(triangle.v0.w) & BVH_TRIANGLE_ALPHA) != 0u;
-        if (alpha_tested && !BVH_ALPHA_ACCEPT(i, barycentrics)) continue;
+        if (accept && alpha_tested) accept = BVH_ALPHA_ACCEPT(i, barycentrics);
 #endif
-        hit.t = t;
-        hit.triangle = i;
-        hit.barycentrics = barycentrics;
-        found = true;
-        if (any_hit) break;
-    }
+        if (accept) {
+            hit.t = t;
+            hit.triangle = i;
+            hit.barycentrics = barycentrics;
+            found = true;
+            if (any_hit) break;
+        }
+    } while (++i < first + count);
     return found;
 }
 
@@ -331,16 +339,77 @@ BVH_INLINE void bvh_order(INOUT(float) entry_a, INOUT(uint) ref_a, INOUT(float) 
     }
 }
 
-// Child c's entry distance, or FLOAT_MAX when the ray misses it (or it is an unused slot).
-BVH_INLINE float bvh_child_entry(BvhNode node, vec3 scale, uint c, BvhRayState r, float tmax) {
-    float entry;
-    bool hit = bvh_child_hit(node, scale, c, r, tmax, entry);
-    return hit && node.children[c] != BVH_LEAF_BIT ? entry : FLOAT_MAX;
+// The larger and the smaller of two distances, as a compare and a select: no distance in the
+// slab test is NaN, and SIMD compilers wrap min/max in code that handles NaN.
+BVH_INLINE float bvh_max(float a, float b) {
+    return a >= b ? a : b;
+}
+BVH_INLINE float bvh_min(float a, float b) {
+    return a <= b ? a : b;
 }
 
+// Child c's entry distance, or FLOAT_MAX when the ray misses it: the slab test within
+// [r.tmin, tmax], its far distance scaled by 1 + 2 gamma(3) (Ize's conservative test). An
+// unused slot (reference BVH_LEAF_BIT) is not told apart: the traversal takes that reference
+// for "nothing".
+BVH_INLINE float bvh_child_entry(BvhNodePlanes p, uint c, BvhRayState r, float tmax) {
+    uint shift = 8u * c;
+    vec3 near = p.origin + vec3((p.near >> shift) & 0xffu) * p.scale;
+    vec3 far = p.origin + vec3((p.far >> shift) & 0xffu) * p.scale;
+    vec3 t_near = (near - r.origin) * r.inv_direction;
+    vec3 t_far = (far - r.origin) * r.inv_direction;
+    float t_enter = bvh_max(bvh_max(t_near.x, t_near.y), bvh_max(t_near.z, r.tmin));
+    float t_exit = bvh_min(bvh_min(t_far.x, t_far.y), t_far.z) * BVH_SLAB_SLACK;
+    return t_enter <= bvh_min(t_exit, tmax) ? t_enter : FLOAT_MAX;
+}
+
+// The children of a node that the ray enters, nearest first: entry distances (FLOAT_MAX for
+// the children it misses, which sort last) and references.
+struct BvhEntered {
+    vec4 entry;
+    uvec4 ref;
+};
+
+// Tests the four children of a node and sorts them by entry distance (a sorting network).
+BVH_INLINE BvhEntered bvh_enter_children(BvhNode node, BvhRayState r, float tmax) {
+    BvhNodePlanes planes = bvh_node_planes(node, r);
+    float e0 = bvh_child_entry(planes, 0u, r, tmax);
+    float e1 = bvh_child_entry(planes, 1u, r, tmax);
+    float e2 = bvh_child_entry(planes, 2u, r, tmax);
+    float e3 = bvh_child_entry(planes, 3u, r, tmax);
+    uint c0 = node.children.x;
+    uint c1 = node.children.y;
+    uint c2 = node.children.z;
+    uint c3 = node.children.w;
+    bvh_order(e0, c0, e1, c1);
+    bvh_order(e2, c2, e3, c3);
+    bvh_order(e0, c0, e2, c2);
+    bvh_order(e1, c1, e3, c3);
+    bvh_order(e1, c1, e2, c2);
+    BvhEntered entered;
+    entered.entry = vec4(e0, e1, e2, e3);
+    entered.ref = uvec4(c0, c1, c2, c3);
+    return entered;
+}
+
+// Pops into `ref` the nearest pushed child that the ray still reaches before its closest hit so
+// far, leaving it BVH_LEAF_BIT when none is left; ref must be BVH_LEAF_BIT before. A macro, as
+// GLSL would copy arrays passed to a function.
+#define BVH_POP(ref, stack_ref, stack_entry, stack_size, hit_t)                        \
+    if ((stack_size) > 0u) {                                                           \
+        do {                                                                           \
+            --(stack_size);                                                            \
+            if ((stack_entry)[stack_size] <= (hit_t)) (ref) = (stack_ref)[stack_size]; \
+        } while ((ref) == BVH_LEAF_BIT && (stack_size) > 0u);                          \
+    }
+
 // Stack-based traversal, nearer children first; hit.t shrinks as hits are found. Written for
-// SIMD machines that run every branch under a mask (lavapipe): each iteration visits at most
-// one node and then one leaf, whichever kind the ray is at, so lanes stay in step.
+// SIMD machines that run every branch under a mask and every loop until no lane is left in it,
+// each loop's body at least once (lavapipe): lanes descend through interior nodes together
+// until each has reached a leaf (or run out of nodes), then all test their leaves together
+// (while-while, Aila and Laine 2009), so a triangle test is rarely run for few lanes; every
+// loop tests its condition at the end, since a test at the start costs one more masked-off
+// pass of its body.
 SHARED_INLINE bool bvh_traverse(BVH_PARAM BvhRay ray, bool any_hit, OUT(BvhHit) hit) {
     BvhRayState r = bvh_ray_state(ray);
     hit.t = ray.tmax;
@@ -349,58 +418,32 @@ SHARED_INLINE bool bvh_traverse(BVH_PARAM BvhRay ray, bool any_hit, OUT(BvhHit) 
     uint stack_ref[BVH_STACK_SIZE];
     float stack_entry[BVH_STACK_SIZE];
     uint stack_size = 0u;
-    uint ref = 0u;  // the root node
+    uint ref = 0u;  // the root node; BVH_LEAF_BIT: nothing left to visit
     while (true) {
-        bool have_ref = true;
+        // Descend to the next leaf: go on with the nearest child entered, push the others
+        // (farthest first), pop when the node's children are all missed.
         if (!bvh_is_leaf(ref)) {
-            // Sort the children that the ray enters (a sorting network), go on with the nearest.
-            BvhNode node = BVH_NODE(ref);
-            vec3 scale = bvh_node_scale(node.exponents);
-            float e0 = bvh_child_entry(node, scale, 0u, r, hit.t);
-            float e1 = bvh_child_entry(node, scale, 1u, r, hit.t);
-            float e2 = bvh_child_entry(node, scale, 2u, r, hit.t);
-            float e3 = bvh_child_entry(node, scale, 3u, r, hit.t);
-            uint c0 = node.children.x;
-            uint c1 = node.children.y;
-            uint c2 = node.children.z;
-            uint c3 = node.children.w;
-            bvh_order(e0, c0, e1, c1);
-            bvh_order(e2, c2, e3, c3);
-            bvh_order(e0, c0, e2, c2);
-            bvh_order(e1, c1, e3, c3);
-            bvh_order(e1, c1, e2, c2);
-            ref = c0;
-            have_ref = e0 < FLOAT_MAX;
-            // Push the others, farthest first.
-            if (e3 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
-                stack_ref[stack_size] = c3;
-                stack_entry[stack_size] = e3;
-                ++stack_size;
-            }
-            if (e2 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
-                stack_ref[stack_size] = c2;
-                stack_entry[stack_size] = e2;
-                ++stack_size;
-            }
-            if (e1 < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
-                stack_ref[stack_size] = c1;
-                stack_entry[stack_size] = e1;
-                ++stack_size;
-            }
+            do {
+                BvhEntered entered = bvh_enter_children(BVH_NODE(ref), r, hit.t);
+                for (int c = 3; c >= 1; --c) {
+                    if (entered.entry[c] < FLOAT_MAX && stack_size < BVH_STACK_SIZE) {
+                        stack_ref[stack_size] = entered.ref[c];
+                        stack_entry[stack_size] = entered.entry[c];
+                        ++stack_size;
+                    }
+                }
+                ref = entered.entry.x < FLOAT_MAX ? entered.ref.x : BVH_LEAF_BIT;
+                if (ref == BVH_LEAF_BIT) BVH_POP(ref, stack_ref, stack_entry, stack_size, hit.t);
+            } while (!bvh_is_leaf(ref));
         }
-        if (have_ref && bvh_is_leaf(ref)) {
-            uint count = (ref >> BVH_LEAF_COUNT_SHIFT) & 0xfu;
-            if (bvh_leaf_hit(BVH_ARG ref & BVH_LEAF_FIRST_MASK, count, r, any_hit, hit) && any_hit)
-                break;
-            have_ref = false;
-        }
-        // Pop the next child that the ray still reaches before its closest hit so far.
-        while (!have_ref && stack_size > 0u) {
-            --stack_size;
-            ref = stack_ref[stack_size];
-            have_ref = stack_entry[stack_size] <= hit.t;
-        }
-        if (!have_ref) break;
+        if (ref == BVH_LEAF_BIT) break;
+        // Test the leaf's triangles, then pop the next child to visit.
+        uint count = (ref >> BVH_LEAF_COUNT_SHIFT) & 0xfu;
+        if (bvh_leaf_hit(BVH_ARG ref & BVH_LEAF_FIRST_MASK, count, r, any_hit, hit) && any_hit)
+            break;
+        ref = BVH_LEAF_BIT;
+        BVH_POP(ref, stack_ref, stack_entry, stack_size, hit.t);
+        if (ref == BVH_LEAF_BIT) break;
     }
     return hit.triangle != INVALID_INDEX;
 }

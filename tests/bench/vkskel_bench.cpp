@@ -1,8 +1,9 @@
 // The benchmark's helpers (not a test). `vkskel_bench SCENE`: the traversal yardstick, one set
 // of rays per scene (camera rays and one diffuse bounce from their hits) traced by vkskel's
 // bvh_trace kernel on the Vulkan device and by Embree 3's rtcIntersect1 on the same cores, the
-// same triangles and rays; prints one JSON line: scene, rays, vkskel_mrays, embree_mrays,
-// ratio_vs_embree. `vkskel_bench relmse TEST.exr REF.exr`: the relMSE of an image.
+// same triangles and rays, each the fastest of ROUNDS (default 7) interleaved rounds; prints one
+// JSON line: scene, rays, vkskel_mrays, embree_mrays, ratio_vs_embree.
+// `vkskel_bench relmse TEST.exr REF.exr`: the relMSE of an image.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,7 +25,8 @@ namespace vkskel {
 namespace {
 
 double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 
 shared::BvhRay make_ray(glm::vec3 origin, glm::vec3 direction) {
@@ -45,14 +47,16 @@ std::vector<shared::BvhRay> camera_rays(const Camera& camera, int width, int hei
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             glm::vec2 ndc = 2.0f * glm::vec2((x + 0.5f) / width, (y + 0.5f) / height) - 1.0f;
-            glm::vec3 d = camera.forward + ndc.x * tan_half * aspect * right - ndc.y * tan_half * up;
+            glm::vec3 d =
+                camera.forward + ndc.x * tan_half * aspect * right - ndc.y * tan_half * up;
             rays.push_back(make_ray(camera.position, glm::normalize(d)));
         }
     return rays;
 }
 
 // One cosine-distributed bounce off each camera ray's hit (CPU traversal finds the hits).
-std::vector<shared::BvhRay> bounce_rays(const Bvh& bvh, const std::vector<shared::BvhRay>& primary) {
+std::vector<shared::BvhRay> bounce_rays(const Bvh& bvh,
+                                        const std::vector<shared::BvhRay>& primary) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     std::vector<shared::BvhRay> rays;
@@ -65,17 +69,37 @@ std::vector<shared::BvhRay> bounce_rays(const Bvh& bvh, const std::vector<shared
         if (glm::dot(n, p.direction) > 0) n = -n;
         glm::vec3 x = p.origin + hit.t * p.direction;
         shared::Frame frame = shared::frame_from_normal(n);
-        glm::vec3 d = shared::frame_to_world(frame, shared::sample_cosine_hemisphere({u(rng), u(rng)}));
+        glm::vec3 d =
+            shared::frame_to_world(frame, shared::sample_cosine_hemisphere({u(rng), u(rng)}));
         rays.push_back(make_ray(x + 1e-4f * std::max(1.0f, shared::max3(glm::abs(x))) * n, d));
     }
     return rays;
 }
 
-// Embree's closest hits over `threads` threads; returns the best Mrays/s of a few runs.
-double embree_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, int threads) {
-    RTCDevice device = rtcNewDevice(("threads=" + std::to_string(threads)).c_str());
-    RTCScene scene = rtcNewScene(device);
-    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+// Embree's closest hits on the same triangles, traced by `threads` threads.
+class EmbreeTracer {
+public:
+    EmbreeTracer(const Bvh& bvh, int threads);
+    ~EmbreeTracer();
+    EmbreeTracer(const EmbreeTracer&) = delete;
+    EmbreeTracer& operator=(const EmbreeTracer&) = delete;
+
+    // Seconds to trace all rays.
+    double trace(const std::vector<shared::BvhRay>& rays) const;
+
+private:
+    void trace_range(const std::vector<shared::BvhRay>& rays, size_t begin, size_t end) const;
+
+    int m_threads;
+    RTCDevice m_device;
+    RTCScene m_scene;
+};
+
+EmbreeTracer::EmbreeTracer(const Bvh& bvh, int threads)
+    : m_threads(threads),
+      m_device(rtcNewDevice(("threads=" + std::to_string(threads)).c_str())),
+      m_scene(rtcNewScene(m_device)) {
+    RTCGeometry geometry = rtcNewGeometry(m_device, RTC_GEOMETRY_TYPE_TRIANGLE);
     size_t count = bvh.triangles.size();
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * count));
@@ -89,47 +113,66 @@ double embree_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, int
         }
     }
     rtcCommitGeometry(geometry);
-    rtcAttachGeometry(scene, geometry);
+    rtcAttachGeometry(m_scene, geometry);
     rtcReleaseGeometry(geometry);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-    rtcCommitScene(scene);
-
-    auto trace = [&](size_t begin, size_t end) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (size_t i = begin; i < end; ++i) {
-            RTCRayHit rh{};
-            const auto& r = rays[i];
-            rh.ray.org_x = r.origin.x, rh.ray.org_y = r.origin.y, rh.ray.org_z = r.origin.z;
-            rh.ray.dir_x = r.direction.x, rh.ray.dir_y = r.direction.y, rh.ray.dir_z = r.direction.z;
-            rh.ray.tnear = r.tmin, rh.ray.tfar = r.tmax, rh.ray.mask = ~0u;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(scene, &context, &rh);
-        }
-    };
-    double best = 1e30;
-    for (int run = 0; run < 3; ++run) {
-        double start = now();
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t)
-            pool.emplace_back(trace, rays.size() * t / threads, rays.size() * (t + 1) / threads);
-        for (auto& th : pool) th.join();
-        best = std::min(best, now() - start);
-    }
-    rtcReleaseScene(scene);
-    rtcReleaseDevice(device);
-    return double(rays.size()) / best * 1e-6;
+    rtcSetSceneBuildQuality(m_scene, RTC_BUILD_QUALITY_HIGH);
+    rtcCommitScene(m_scene);
 }
 
-double vkskel_mrays(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, BvhBinding binding) {
-    Device device(DeviceOptions{});
-    BvhTracer tracer(device, bvh, binding);
-    double best = 1e30;
-    for (int run = 0; run < 3; ++run) {
-        tracer.trace(rays);
-        best = std::min(best, tracer.last_seconds());
+EmbreeTracer::~EmbreeTracer() {
+    rtcReleaseScene(m_scene);
+    rtcReleaseDevice(m_device);
+}
+
+void EmbreeTracer::trace_range(const std::vector<shared::BvhRay>& rays, size_t begin,
+                               size_t end) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (size_t i = begin; i < end; ++i) {
+        RTCRayHit rh{};
+        const auto& r = rays[i];
+        rh.ray.org_x = r.origin.x, rh.ray.org_y = r.origin.y, rh.ray.org_z = r.origin.z;
+        rh.ray.dir_x = r.direction.x, rh.ray.dir_y = r.direction.y, rh.ray.dir_z = r.direction.z;
+        rh.ray.tnear = r.tmin, rh.ray.tfar = r.tmax, rh.ray.mask = ~0u;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(m_scene, &context, &rh);
     }
-    return double(rays.size()) / best * 1e-6;
+}
+
+double EmbreeTracer::trace(const std::vector<shared::BvhRay>& rays) const {
+    double start = now();
+    std::vector<std::thread> pool;
+    for (int t = 0; t < m_threads; ++t)
+        pool.emplace_back([&, t] {
+            trace_range(rays, rays.size() * t / m_threads, rays.size() * (t + 1) / m_threads);
+        });
+    for (auto& thread : pool) thread.join();
+    return now() - start;
+}
+
+// The fastest of several rounds per tracer, the rounds interleaved (vkskel texel, vkskel
+// storage, Embree) so that load from other work on the machine falls on all three alike.
+struct Timings {
+    double texel = 1e30;
+    double storage = 1e30;
+    double embree = 1e30;
+};
+
+Timings time_tracers(const Bvh& bvh, const std::vector<shared::BvhRay>& rays, int threads,
+                     int rounds) {
+    Device device(DeviceOptions{});
+    BvhTracer texel(device, bvh, BvhBinding::texel);
+    BvhTracer storage(device, bvh, BvhBinding::storage);
+    EmbreeTracer embree(bvh, threads);
+    Timings best;
+    for (int round = 0; round < rounds; ++round) {
+        texel.trace(rays);
+        best.texel = std::min(best.texel, texel.last_seconds());
+        storage.trace(rays);
+        best.storage = std::min(best.storage, storage.last_seconds());
+        best.embree = std::min(best.embree, embree.trace(rays));
+    }
+    return best;
 }
 
 // relMSE of an image against a reference: mean over pixels and channels of
@@ -148,10 +191,17 @@ int relmse(const std::string& test_path, const std::string& ref_path) {
 
 int run(int argc, char** argv) {
     if (argc == 4 && std::string(argv[1]) == "relmse") return relmse(argv[2], argv[3]);
-    if (argc < 2) throw Error("usage: vkskel_bench SCENE [WIDTH] [THREADS] | vkskel_bench relmse TEST.exr REF.exr");
+    if (argc < 2)
+        throw Error(
+            "usage: vkskel_bench SCENE [WIDTH] [THREADS] [ROUNDS] | vkskel_bench relmse "
+            "TEST.exr REF.exr");
     std::string path = argv[1];
     int width = argc > 2 ? std::atoi(argv[2]) : 512;
-    int threads = argc > 3 ? std::atoi(argv[3]) : int(std::max(1u, std::thread::hardware_concurrency()));
+    int threads =
+        argc > 3 ? std::atoi(argv[3]) : int(std::max(1u, std::thread::hardware_concurrency()));
+    int rounds = argc > 4 ? std::atoi(argv[4]) : 7;
+    if (width < 1 || threads < 1 || rounds < 1)
+        throw Error("WIDTH, THREADS and ROUNDS must be positive integers");
     Scene scene = load_scene(path, {[](const std::string&) {}});
     Camera camera = scene.cameras.empty() ? default_camera(scene) : scene.cameras.front();
     int height = int(std::round(width / (camera.aspect > 0 ? camera.aspect : 1.0f)));
@@ -159,13 +209,13 @@ int run(int argc, char** argv) {
     auto rays = camera_rays(camera, width, height);
     auto bounces = bounce_rays(bvh, rays);
     rays.insert(rays.end(), bounces.begin(), bounces.end());
-    double ours = vkskel_mrays(bvh, rays, BvhBinding::texel);
-    double storage = vkskel_mrays(bvh, rays, BvhBinding::storage);
-    double embree = embree_mrays(bvh, rays, threads);
-    std::printf("{\"scene\": \"%s\", \"rays\": %zu, \"vkskel_mrays\": %.3f, \"embree_mrays\": %.3f, "
-                "\"ratio_vs_embree\": %.3f, \"vkskel_storage_buffer_mrays\": %.3f}\n",
-                std::filesystem::path(path).stem().c_str(), rays.size(), ours, embree, ours / embree,
-                storage);
+    Timings best = time_tracers(bvh, rays, threads, rounds);
+    auto mrays = [&](double seconds) { return double(rays.size()) / seconds * 1e-6; };
+    std::printf(
+        "{\"scene\": \"%s\", \"rays\": %zu, \"vkskel_mrays\": %.3f, \"embree_mrays\": %.3f, "
+        "\"ratio_vs_embree\": %.3f, \"vkskel_storage_buffer_mrays\": %.3f}\n",
+        std::filesystem::path(path).stem().c_str(), rays.size(), mrays(best.texel),
+        mrays(best.embree), best.embree / best.texel, mrays(best.storage));
     return 0;
 }
 

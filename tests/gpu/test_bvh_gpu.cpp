@@ -14,7 +14,8 @@ std::vector<glm::vec3> random_soup(std::mt19937& rng, int triangles) {
     std::vector<glm::vec3> positions;
     for (int t = 0; t < triangles; ++t) {
         glm::vec3 c(unit(rng), unit(rng), unit(rng));
-        for (int v = 0; v < 3; ++v) positions.push_back(c + glm::vec3(small(rng), small(rng), small(rng)));
+        for (int v = 0; v < 3; ++v)
+            positions.push_back(c + glm::vec3(small(rng), small(rng), small(rng)));
     }
     return positions;
 }
@@ -24,9 +25,12 @@ std::vector<glm::vec3> box_room() {
     std::vector<glm::vec3> p;
     auto box = [&](glm::vec3 lo, glm::vec3 hi) {
         glm::vec3 c[8];
-        for (int i = 0; i < 8; ++i) c[i] = {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z};
-        int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-        for (auto& f : faces) p.insert(p.end(), {c[f[0]], c[f[1]], c[f[2]], c[f[0]], c[f[2]], c[f[3]]});
+        for (int i = 0; i < 8; ++i)
+            c[i] = {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z};
+        int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+        for (auto& f : faces)
+            p.insert(p.end(), {c[f[0]], c[f[1]], c[f[2]], c[f[0]], c[f[2]], c[f[3]]});
     };
     box({-1, -1, -1}, {1, 1, 1});
     box({-0.6f, -1, -0.6f}, {-0.1f, 0.2f, -0.1f});
@@ -74,10 +78,12 @@ void expect_gpu_matches_brute_force(const std::vector<glm::vec3>& positions, std
     for (size_t i = 0; i < rays.size(); ++i) {
         shared::BvhHit expected = brute_force(bvh, rays[i]);
         bool same = hits[i].triangle == expected.triangle ||
-                    (expected.triangle != shared::INVALID_INDEX && std::abs(hits[i].t - expected.t) <= 1e-5f * expected.t);
+                    (expected.triangle != shared::INVALID_INDEX &&
+                     std::abs(hits[i].t - expected.t) <= 1e-5f * expected.t);
         if (!same && ++mismatches < 5)
-            ADD_FAILURE() << "ray " << i << ": gpu triangle " << hits[i].triangle << " t " << hits[i].t
-                          << ", brute force " << expected.triangle << " t " << expected.t;
+            ADD_FAILURE() << "ray " << i << ": gpu triangle " << hits[i].triangle << " t "
+                          << hits[i].t << ", brute force " << expected.triangle << " t "
+                          << expected.t;
     }
     EXPECT_EQ(mismatches, 0);
     EXPECT_EQ(device.validation_messages(), 0u);
@@ -96,6 +102,36 @@ TEST(BvhGpu, RandomSoupThroughStorageBuffersMatchesBruteForce) {
 TEST(BvhGpu, BoxRoomMatchesBruteForce) {
     std::mt19937 rng(2);
     expect_gpu_matches_brute_force(box_room(), rng);
+}
+
+// Three small triangles whose boxes miss the corner of their union's minimum, where the root's
+// unused slot sits (the first one is the target).
+std::vector<glm::vec3> corner_triangles() {
+    return {{1.0f, 2.0f, 2.0f}, {1.5f, 2.0f, 2.5f}, {1.0f, 2.5f, 2.0f},  // target
+            {2.0f, 1.0f, 2.0f}, {2.5f, 1.5f, 2.0f}, {2.0f, 1.0f, 2.5f},  //
+            {2.0f, 2.0f, 1.0f}, {2.5f, 2.0f, 1.5f}, {2.0f, 2.5f, 1.0f}};
+}
+
+// A ray through that corner (so the unused slot sorts nearest) onto the target's centroid,
+// through both bindings: the traversal goes on past the unused slot.
+TEST(BvhGpu, UnusedSlotEnteredFirstLeavesTheTraversalGoingOn) {
+    std::vector<glm::vec3> positions = corner_triangles();
+    Bvh bvh = build_bvh(positions);
+    ASSERT_EQ(bvh.nodes.at(0).children.w, shared::BVH_LEAF_BIT);
+    glm::vec3 corner = bvh.nodes[0].origin;
+    glm::vec3 direction = (positions[0] + positions[1] + positions[2]) / 3.0f - corner;
+    shared::BvhRay ray{corner - direction, 0.0f, direction, 1e30f};
+    DeviceOptions options;
+    options.validate = true;
+    Device device(options);
+    for (BvhBinding binding : {BvhBinding::texel, BvhBinding::storage}) {
+        BvhTracer tracer(device, bvh, binding);
+        std::vector<shared::BvhHit> hits = tracer.trace({ray});
+        ASSERT_NE(hits[0].triangle, shared::INVALID_INDEX);
+        EXPECT_EQ(bvh.triangle_order.at(hits[0].triangle), 0u);
+        EXPECT_NEAR(hits[0].t, 2.0f, 1e-5f);
+    }
+    EXPECT_EQ(device.validation_messages(), 0u);
 }
 
 }  // namespace

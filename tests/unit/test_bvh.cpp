@@ -255,6 +255,7 @@ public:
         EXPECT_EQ(m_node_seen[index]++, 0) << "node " << index << " reached twice";
         const BvhNode& node = m_bvh.nodes[index];
         vec3 scale = shared::bvh_node_scale(node.exponents);
+        expect_full(node, index);
         Bounds3 all;
         for (uint32_t c = 0; c < shared::BVH_WIDTH; ++c) {
             // Every child's decoded box holds all the geometry below it.
@@ -272,6 +273,17 @@ public:
             all.grow(below);
         }
         return all;
+    }
+
+    // The collapse opens interior children while there is room: a node with an unused slot
+    // has only leaves below it.
+    void expect_full(const BvhNode& node, uint32_t index) {
+        bool unused = false, interior = false;
+        for (uint32_t c = 0; c < shared::BVH_WIDTH; ++c) {
+            unused = unused || node.children[c] == shared::BVH_LEAF_BIT;
+            interior = interior || !shared::bvh_is_leaf(node.children[c]);
+        }
+        EXPECT_FALSE(unused && interior) << "node " << index << " has room left";
     }
 
     // Checks a child reference; returns the bounds of the geometry below it.
@@ -537,6 +549,37 @@ TEST(Bvh, FarAwayTrianglesAtExponentialDistances) {
         rays.push_back(Ray{vec3(x * 1.05f, x * 0.05f, x), vec3(0, 0, -1)});
     }
     EXPECT_EQ(expect_brute_force(p, bvh, rays), 60);
+}
+
+TEST(Bvh, UnusedSlotEnteredFirstLeavesTheTraversalGoingOn) {
+    // Three small triangles whose boxes each miss the corner of their union's minimum: the
+    // root holds them and one unused slot, a point box at that corner.
+    Positions p;
+    vec3 a(1.0f, 2.0f, 2.0f), b(1.5f, 2.0f, 2.5f), c(1.0f, 2.5f, 2.0f);
+    add_triangle(p, a, b, c);
+    add_triangle(p, {2.0f, 1.0f, 2.0f}, {2.5f, 1.5f, 2.0f}, {2.0f, 1.0f, 2.5f});
+    add_triangle(p, {2.0f, 2.0f, 1.0f}, {2.5f, 2.0f, 1.5f}, {2.0f, 2.5f, 1.0f});
+    Bvh bvh = build_bvh(p);
+    expect_valid_structure(p, bvh);
+    const BvhNode& root = bvh.nodes.at(0);
+    ASSERT_EQ(root.children.w, shared::BVH_LEAF_BIT);
+    // A ray through that corner first, then onto the first triangle's centroid: the unused
+    // slot sorts nearest, and the traversal must go on to the triangle.
+    vec3 corner = root.origin;
+    vec3 direction = (a + b + c) / 3.0f - corner;
+    Ray ray{corner - direction, direction};
+    shared::BvhRayState state = shared::bvh_ray_state(to_shared(ray));
+    shared::BvhNodePlanes planes = shared::bvh_node_planes(root, state);
+    float unused_entry = shared::bvh_child_entry(planes, 3, state, FLT_MAX);
+    ASSERT_NEAR(unused_entry, 1.0f, 1e-5f);
+    for (uint32_t slot = 0; slot < 3; ++slot)
+        EXPECT_GT(shared::bvh_child_entry(planes, slot, state, FLT_MAX), unused_entry) << slot;
+    Hit hit;
+    ASSERT_TRUE(intersect_closest(bvh, ray, hit));
+    EXPECT_EQ(bvh.triangle_order.at(hit.triangle), 0u);
+    EXPECT_NEAR(hit.t, 2.0f, 1e-5f);
+    EXPECT_TRUE(occluded(bvh, ray));
+    EXPECT_EQ(expect_brute_force(p, bvh, {ray}), 1);
 }
 
 // The depth of the deepest interior node below `node`, which is at `depth` (the root at 0);
