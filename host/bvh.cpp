@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -103,27 +104,28 @@ Box padded(const Box& box) {
     return {pad_down(box.lo), pad_up(box.hi)};
 }
 
-uint32_t leaf_ref(uint32_t first, uint32_t count) {
-    return shared::BVH_LEAF_BIT | count << shared::BVH_LEAF_COUNT_SHIFT | first;
-}
-
 // Collapses the binary tree into 4-wide nodes. Each takes its binary node's two children and
 // then, while there is room, replaces the interior child of largest surface area by its two
 // children, so a node has room left only when all its children are leaves and the tree is
 // shallow; a child is opened first wherever keeping it would let the wide tree grow deeper
-// than kMaxWideDepth (collapsing by grandchildren from there on must still fit).
+// than kMaxWideDepth (collapsing by grandchildren from there on must still fit). A node's
+// interior children are emitted as consecutive nodes, its leaves' triangles consecutively.
 class Collapser {
 public:
-    explicit Collapser(const std::vector<sah::Node>& binary);
+    Collapser(const std::vector<sah::Node>& binary, const std::vector<uint32_t>& order);
 
-    // Emits the 4-wide node for binary interior node `node` at wide depth `depth`; returns its
-    // index.
-    uint32_t collapse(uint32_t node, uint32_t depth);
-    // A single 4-wide node holding one leaf (or nothing, for an empty scene).
-    void single_leaf(const sah::Node& leaf);
+    // The 4-wide tree of binary interior node `root`, or a single node holding one leaf when
+    // the root is a leaf.
+    void collapse_root(uint32_t root);
     std::vector<BvhNode>& nodes() { return m_nodes; }
+    // BVH triangle i is input triangle order()[i].
+    std::vector<uint32_t>& order() { return m_order; }
 
 private:
+    // Writes node `index`, for binary interior node `node` at wide depth `depth`, and below.
+    void collapse(uint32_t node, uint32_t depth, uint32_t index);
+    // Appends the triangles of binary leaf `leaf`; returns their count.
+    uint32_t append_triangles(const sah::Node& leaf);
     // The binary node's interior levels below it: 0 when both children are leaves.
     uint32_t measure_height(uint32_t node);
     std::array<uint32_t, 4> choose_children(uint32_t node, uint32_t depth, uint32_t& count) const;
@@ -134,14 +136,17 @@ private:
     }
 
     const std::vector<sah::Node>& m_binary;
+    const std::vector<uint32_t>& m_binary_order;
     std::vector<uint32_t> m_height;
     std::vector<BvhNode> m_nodes;
+    std::vector<uint32_t> m_order;
 };
 
-Collapser::Collapser(const std::vector<sah::Node>& binary)
-    : m_binary(binary), m_height(binary.size(), 0) {
+Collapser::Collapser(const std::vector<sah::Node>& binary, const std::vector<uint32_t>& order)
+    : m_binary(binary), m_binary_order(order), m_height(binary.size(), 0) {
     // Children come after their parent in the binary array, so one backward pass suffices.
     for (size_t i = binary.size(); i-- > 0;) measure_height(uint32_t(i));
+    m_order.reserve(order.size());
 }
 
 uint32_t Collapser::measure_height(uint32_t node) {
@@ -178,36 +183,53 @@ std::array<uint32_t, 4> Collapser::choose_children(uint32_t node, uint32_t depth
     return children;
 }
 
-uint32_t Collapser::collapse(uint32_t node, uint32_t depth) {
+uint32_t Collapser::append_triangles(const sah::Node& leaf) {
+    auto first = m_binary_order.begin() + leaf.first_or_left;
+    m_order.insert(m_order.end(), first, first + leaf.count);
+    return leaf.count;
+}
+
+void Collapser::collapse(uint32_t node, uint32_t depth, uint32_t index) {
     uint32_t count = 0;
     std::array<uint32_t, 4> children = choose_children(node, depth, count);
-    // Quantise their padded bounds, then recurse into the interior ones.
-    uint32_t index = uint32_t(m_nodes.size());
-    m_nodes.push_back(BvhNode{});
+    // Quantise the children's padded bounds (unused slots keep a point box at the grid's
+    // origin); leaves' triangles go out now, interior children get the next consecutive node
+    // indices and are written below.
     Quantiser grid(padded(m_binary[node].box));
     BvhNode wide{};
     grid.encode(wide);
+    uint32_t first_child = uint32_t(m_nodes.size()), interior = 0, leaf_counts = 0;
+    wide.hi.w = uint32_t(m_order.size());
     for (uint32_t c = 0; c < count; ++c) {
         const sah::Node& child = m_binary[children[c]];
         grid.set_child(wide, c, padded(child.box));
-        wide.children[c] = child.leaf() ? leaf_ref(child.first_or_left, child.count)
-                                        : collapse(children[c], depth + 1);
+        if (child.leaf())
+            leaf_counts |= append_triangles(child) << (2 * c);
+        else
+            interior |= 1u << c;
     }
-    // Unused slots: empty leaves with a point box at the origin of the grid.
-    for (uint32_t c = count; c < 4; ++c) wide.children[c] = leaf_ref(0, 0);
+    wide.exponents |= leaf_counts << shared::BVH_LEAF_COUNTS_SHIFT;
+    wide.lo.w = first_child | interior << shared::BVH_INTERIOR_SHIFT;
     m_nodes[index] = wide;
-    return index;
+    m_nodes.resize(m_nodes.size() + std::popcount(interior));
+    uint32_t next = first_child;
+    for (uint32_t c = 0; c < count; ++c)
+        if (interior & (1u << c)) collapse(children[c], depth + 1, next++);
 }
 
-void Collapser::single_leaf(const sah::Node& leaf) {
+void Collapser::collapse_root(uint32_t root) {
+    m_nodes.resize(1);
+    const sah::Node& leaf = m_binary[root];
+    // (The root of an empty tree is no interior node, whatever it says.)
+    if (!leaf.leaf() && !m_binary_order.empty()) return collapse(root, 0, 0);
     BvhNode wide{};
     Box box = leaf.count > 0 ? padded(leaf.box) : Box{glm::vec3(0.0f), glm::vec3(0.0f)};
     Quantiser grid(box);
     grid.encode(wide);
     grid.set_child(wide, 0, box);
-    wide.children = glm::uvec4(leaf_ref(0, 0));
-    wide.children[0] = leaf_ref(leaf.first_or_left, leaf.count);
-    m_nodes.push_back(wide);
+    if (!m_binary_order.empty())
+        wide.exponents |= append_triangles(leaf) << shared::BVH_LEAF_COUNTS_SHIFT;
+    m_nodes[0] = wide;
 }
 
 BvhTriangle make_triangle(const std::array<glm::vec3, 3>& v) {
@@ -229,20 +251,16 @@ Bvh build_bvh(std::span<const glm::vec3> positions) {
 
     // The binary SAH tree, then the 4-wide one; a root that is a leaf gets a node of its own.
     sah::Tree tree = sah::build_tree(positions, kBvhMaxLeafSize, kMaxBinaryDepth);
-    const sah::Node& root = tree.nodes[tree.root];
-    Collapser collapser(tree.nodes);
-    if (root.leaf() || count == 0)
-        collapser.single_leaf(root);
-    else
-        collapser.collapse(tree.root, 0);
+    Collapser collapser(tree.nodes, tree.order);
+    collapser.collapse_root(tree.root);
     Bvh bvh;
     bvh.nodes = std::move(collapser.nodes());
+    bvh.triangle_order = std::move(collapser.order());
 
-    // The triangles in leaf order.
+    // The triangles in the wide tree's leaf order.
     bvh.triangles.reserve(count);
-    for (uint32_t input : tree.order)
+    for (uint32_t input : bvh.triangle_order)
         bvh.triangles.push_back(make_triangle(sah::corners(positions, input)));
-    bvh.triangle_order = std::move(tree.order);
     return bvh;
 }
 

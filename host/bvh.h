@@ -16,6 +16,7 @@ namespace vkskel {
 // machine that runs loops under a mask (lavapipe) tests as many triangles as the largest leaf
 // among its lanes, and the long quads of walls made leaves of four that most rays test in full.
 inline constexpr uint32_t kBvhMaxLeafSize = 3;
+static_assert(kBvhMaxLeafSize <= 3, "a node stores leaf sizes in 2 bits (shared/bvh.h)");
 
 struct Ray {
     glm::vec3 origin{0.0f};

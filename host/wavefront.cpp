@@ -1,6 +1,7 @@
 #include "host/wavefront.h"
 
 #include <algorithm>
+#include <functional>
 
 #include "host/error.h"
 #include "shared/bvh.h"
@@ -103,9 +104,10 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_commands = vk::raii::CommandBuffers(device.device(),
                                           {*m_command_pool, vk::CommandBufferLevel::ePrimary, 1});
     m_fence = vk::raii::Fence(device.device(), vk::FenceCreateInfo{});
-    // Per wave: the camera, at most 7 dispatches per bounce, the film.
+    // Per submission: the camera and at most 6 dispatches per bounce, or the wave's end.
     if (settings.time_kernels)
-        m_timer = std::make_unique<KernelTimer>(device, 7 * (settings.max_depth + 1) + 2);
+        m_timer = std::make_unique<KernelTimer>(device,
+                                                6 * std::max(settings.bounces_per_submit, 1u) + 1);
     // Clear the film and every counter once, before the first sample.
     device.submit_and_wait([&](vk::CommandBuffer cmd) {
         m_film.record_clear(cmd);
@@ -122,17 +124,45 @@ void Wavefront::render_sample(uint32_t sample_index) {
 void Wavefront::render_pixels(uint32_t sample_index, uint32_t first_pixel, uint32_t count) {
     uint32_t pixels = m_settings.width * m_settings.height;
     if (first_pixel >= pixels || count == 0) return;
-    count = std::min({count, m_pool, pixels - first_pixel});
+    WavefrontPush push{};
+    push.wave_start = first_pixel;
+    push.wave_size = std::min({count, m_pool, pixels - first_pixel});
+    push.sample_index = sample_index;
+    // The wave's bounces go in submissions of bounces_per_submit; between them one read of the
+    // ray queue's counter tells whether any path is left, so a wave whose paths have all ended
+    // does not run the remaining (empty) bounces up to max_depth.
+    uint32_t bounce = 0;
+    submit([&](vk::CommandBuffer cmd) {
+        record_wave_start(cmd, push);
+        bounce = record_bounces(cmd, push, bounce);
+    });
+    while (bounce <= m_settings.max_depth && rays_queued())
+        submit([&](vk::CommandBuffer cmd) { bounce = record_bounces(cmd, push, bounce); });
+    submit([&](vk::CommandBuffer cmd) { record_wave_end(cmd, push, bounce); });
+}
+
+void Wavefront::submit(const std::function<void(vk::CommandBuffer)>& record) {
     vk::CommandBuffer cmd = *m_commands[0];
     cmd.reset();
     cmd.begin({vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
-    record_wave(cmd, first_pixel, count, sample_index);
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(),
+                           {});
+    if (m_timer) m_timer->begin(cmd);
+    record(cmd);
+    // The host reads the queue counters (and, at the wave's end, the film) once it is done.
+    vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
+                        {}, to_host, {}, {});
     cmd.end();
     m_device.device().resetFences(*m_fence);
     m_device.queue().submit(vk::SubmitInfo({}, {}, cmd), *m_fence);
     if (m_device.device().waitForFences(*m_fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
         throw Error("vkWaitForFences failed");
     if (m_timer) m_timer->collect();
+}
+
+bool Wavefront::rays_queued() const {
+    return m_queues.download<shared::Queues>(m_device, 1)[0].count[shared::QUEUE_RAY] > 0;
 }
 
 void Wavefront::set_view(const Camera& camera, bool nee) {
@@ -147,42 +177,48 @@ void Wavefront::clear_film() {
     m_device.submit_and_wait([&](vk::CommandBuffer cmd) { m_film.record_clear(cmd); });
 }
 
-void Wavefront::record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t wave_size,
-                            uint32_t sample_index) {
-    WavefrontPush push{};
-    push.wave_start = wave_start;
-    push.wave_size = wave_size;
-    push.sample_index = sample_index;
-    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(),
-                           {});
+// Clears the counters and queues the wave's camera rays.
+void Wavefront::record_wave_start(vk::CommandBuffer cmd, const WavefrontPush& push) {
     barrier(cmd);
     cmd.fillBuffer(m_queues.handle(), 0, offsetof(shared::Queues, dispatch), 0);
     barrier(cmd);
-    if (m_timer) m_timer->begin(cmd);
-    // Camera rays fill the ray queue; then one pass of the kernel sequence per bounce; the
-    // last vertex only collects emission.
-    dispatch(cmd, "wf_camera", push, groups_for(wave_size));
-    for (uint32_t bounce = 0; bounce <= m_settings.max_depth; ++bounce) {
-        push.bounce = bounce;
-        record_bounce(cmd, push, bounce < m_settings.max_depth);
-    }
-    barrier(cmd);
-    dispatch(cmd, "wf_film", push, groups_for(wave_size));
-    vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
-                        {}, to_host, {}, {});
+    dispatch(cmd, "wf_camera", push, groups_for(push.wave_size));
 }
 
-void Wavefront::record_bounce(vk::CommandBuffer cmd, WavefrontPush push, bool shade) {
-    queue_args(cmd, push, 1u << shared::QUEUE_RAY);
-    dispatch_queue(cmd, "wf_intersect", push, shared::QUEUE_RAY);
-    barrier(cmd);
-    dispatch_queue(cmd, "wf_hits", push, shared::QUEUE_RAY);
-    if (!shade) return;
-    queue_args(cmd, push, 1u << shared::QUEUE_MATERIAL);
-    dispatch_queue(cmd, "wf_shade", push, shared::QUEUE_MATERIAL);
-    queue_args(cmd, push, 1u << shared::QUEUE_SHADOW);
+// Records bounces from `first` on, at most bounces_per_submit and up to max_depth; returns the
+// next bounce. The last vertex (bounce max_depth) only collects emission.
+uint32_t Wavefront::record_bounces(vk::CommandBuffer cmd, WavefrontPush push, uint32_t first) {
+    uint32_t per_submit = std::max(m_settings.bounces_per_submit, 1u);
+    uint32_t end = std::min(first + per_submit, m_settings.max_depth + 1);
+    for (push.bounce = first; push.bounce < end; ++push.bounce) {
+        // The extension rays, and the shadow rays of the last shade (independent of them).
+        queue_args(cmd, push, 1u << shared::QUEUE_RAY | 1u << shared::QUEUE_SHADOW);
+        trace_shadows(cmd, push);
+        dispatch_queue(cmd, "wf_intersect", push, shared::QUEUE_RAY);
+        barrier(cmd);
+        dispatch_queue(cmd, "wf_hits", push, shared::QUEUE_RAY);
+        if (push.bounce == m_settings.max_depth) break;
+        queue_args(cmd, push, 1u << shared::QUEUE_MATERIAL);
+        dispatch_queue(cmd, "wf_shade", push, shared::QUEUE_MATERIAL);
+    }
+    return end;
+}
+
+// The shadow rays of the shade before `push.bounce` (traced with that shade's bounce, which
+// their random numbers depend on), once queue_args has snapshot them.
+void Wavefront::trace_shadows(vk::CommandBuffer cmd, WavefrontPush push) {
+    if (push.bounce == 0) return;
+    --push.bounce;
     dispatch_queue(cmd, "wf_shadow", push, shared::QUEUE_SHADOW);
+}
+
+// The shadow rays still queued, then the film; `bounce` is the one after the last recorded.
+void Wavefront::record_wave_end(vk::CommandBuffer cmd, WavefrontPush push, uint32_t bounce) {
+    push.bounce = bounce;
+    queue_args(cmd, push, 1u << shared::QUEUE_SHADOW);
+    trace_shadows(cmd, push);
+    barrier(cmd);
+    dispatch(cmd, "wf_film", push, groups_for(push.wave_size));
 }
 
 // Snapshots the counts of the queues in `mask`, resets them and writes their dispatch sizes.

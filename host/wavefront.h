@@ -1,8 +1,11 @@
 #pragma once
-// The wavefront path tracer: a bounded pool of paths in buffers and, per bounce, the kernel
-// sequence camera rays -> intersect -> misses and emitter hits -> shade (sample + NEE) ->
-// shadow rays -> film, linked by queues whose counters live on the device.
+// The wavefront path tracer: a bounded pool of paths in buffers and the kernel sequence camera
+// rays, then per bounce intersect -> misses and emitter hits -> shade (sample + NEE) -> shadow
+// rays (traced alongside the next bounce's intersect), then film; linked by queues whose
+// counters live on the device. A wave's bounces go in a few submissions, and the wave ends
+// once no path is left.
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "host/buffer.h"
@@ -27,6 +30,9 @@ struct RenderSettings {
     const Guide* guide = nullptr;  // skeleton guidance, or none (BRDF sampling)
     GuideOptions guide_options;
     bool time_kernels = false;  // device seconds per kernel (timestamp queries)
+    // Bounces per submission: a bound on the work of one submit, and how often the wave checks
+    // whether any path is left. The image does not depend on it.
+    uint32_t bounces_per_submit = 8;
 };
 
 class Wavefront {
@@ -55,9 +61,12 @@ public:
     std::vector<std::pair<std::string, double>> kernel_seconds() const;
 
 private:
-    void record_wave(vk::CommandBuffer cmd, uint32_t wave_start, uint32_t wave_size,
-                     uint32_t sample_index);
-    void record_bounce(vk::CommandBuffer cmd, shared::WavefrontPush push, bool shade);
+    void submit(const std::function<void(vk::CommandBuffer)>& record);
+    bool rays_queued() const;
+    void record_wave_start(vk::CommandBuffer cmd, const shared::WavefrontPush& push);
+    uint32_t record_bounces(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t first);
+    void trace_shadows(vk::CommandBuffer cmd, shared::WavefrontPush push);
+    void record_wave_end(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t bounce);
     void dispatch(vk::CommandBuffer cmd, const char* kernel, const shared::WavefrontPush& push,
                   uint32_t groups);
     void dispatch_queue(vk::CommandBuffer cmd, const char* kernel,

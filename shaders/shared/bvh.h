@@ -1,17 +1,22 @@
 // The BVH as both the host and the kernels see it: the flattened layout (std430), its binding
 // numbers, and the traversal, written once in the common subset of GLSL and C++ (prelude.h).
 //
-// Layout. A 4-wide BVH with quantised child bounds: one 64-byte node (14 words read) tests four
-// boxes, where a binary node with float bounds reads 8 words a box; on lavapipe loads are the
-// main cost. Node 0 is the root. A node stores, for each of its (up to) four children c:
+// Layout. A 4-wide BVH with quantised child bounds: one 48-byte node (three 16-byte fetches)
+// tests four boxes, where a binary node with float bounds reads 8 words a box; on lavapipe
+// each fetch is a call, and fetches are the main cost. Node 0 is the root. A node stores, for
+// each of its (up to) four children c:
 //   - its bounds, quantised to 8 bits per plane on a grid of the node: the min corner is
 //     origin + q * 2^e per axis, q = byte c of lo.x / lo.y / lo.z (max corner: hi), and the
 //     exponent fields e + 127 are the bytes 0..2 of `exponents`. Quantisation rounds outwards
 //     from bounds already padded by 2^-20 of each coordinate (bvh.cpp), so rays lying in a
 //     face still enter;
-//   - its reference, children[c]: a node index for an interior child; for a leaf, BVH_LEAF_BIT
-//     | count << BVH_LEAF_COUNT_SHIFT | first triangle (count 0 marks an unused slot).
-// Leaves own contiguous runs of BvhTriangle, at most kBvhMaxLeafSize (host/bvh.h) each.
+//   - what it is: an interior node where bit c of lo.w >> 28 is set, else a leaf of n =
+//     bits 24 + 2c.. of `exponents` triangles, else (n = 0) an unused slot.
+// A node's interior children are consecutive nodes from lo.w & BVH_NODE_FIRST_MASK on, and its
+// leaves' triangles consecutive from hi.w on, both in slot order; bvh_child_refs turns them
+// into references: a node index, or BVH_LEAF_BIT | count << BVH_LEAF_COUNT_SHIFT | first
+// triangle for a leaf (count 0 for an unused slot). Leaves hold at most kBvhMaxLeafSize
+// (host/bvh.h, at most 3) triangles.
 //
 // Buffer access. The traversal reads nodes and triangles through BVH_NODE(i) / BVH_TRIANGLE(i)
 // (use these, not the arrays, in kernels too) and takes the BVH as its first parameter through
@@ -22,7 +27,7 @@
 //           BVH_BINDING_TRIANGLES: storage buffers bvh_nodes[] / bvh_triangles[] by default, or,
 //           with BVH_TEXEL_BUFFERS defined, uniform texel buffers (R32G32B32A32_UINT views of
 //           the same bytes), about 1.6x faster on lavapipe. Check maxTexelBufferElements
-//           (4 texels a node, 3 a triangle; the spec only guarantees 65536).
+//           (3 texels a node, 3 a triangle; the spec only guarantees 65536).
 //
 // Alpha. A triangle whose v0.w holds the bits of BVH_TRIANGLE_ALPHA (alpha MASK or BLEND) is
 // asked, at each geometric hit, whether the ray stops there; a refusal lets the ray go on as if
@@ -62,6 +67,11 @@ const uint BVH_WIDTH = 4u;
 const uint BVH_LEAF_BIT = 0x80000000u;
 const uint BVH_LEAF_COUNT_SHIFT = 27u;
 const uint BVH_LEAF_FIRST_MASK = 0x07ffffffu;
+// BvhNode.lo.w: the first interior child's index below bit 28, the interior slots above.
+const uint BVH_NODE_FIRST_MASK = 0x0fffffffu;
+const uint BVH_INTERIOR_SHIFT = 28u;
+// BvhNode.exponents: the leaf children's triangle counts, 2 bits a slot from bit 24 on.
+const uint BVH_LEAF_COUNTS_SHIFT = 24u;
 // Direction components smaller than this are replaced by it (keeping the sign) for the slab
 // test, so that 1/d stays finite and no 0 * inf appears.
 const float BVH_MIN_DIRECTION = 1e-37f;
@@ -70,13 +80,14 @@ const float BVH_SLAB_SLACK = 1.0000004f;
 // BvhTriangle.v0.w bits: the triangle takes the alpha test (see above).
 const uint BVH_TRIANGLE_ALPHA = 1u;
 
-// Four children: quantised bounds and references.
+// Four children: quantised bounds and what they are (see "Layout" above).
 struct BvhNode {
     vec3 origin;     // the quantisation grid's origin (the children's min corner)
-    uint exponents;  // bytes 0..2: float exponent fields of the x, y, z grid spacing
-    uvec4 lo;        // xyz: byte c = child c's min corner on the grid; w unused
-    uvec4 hi;        // xyz: byte c = child c's max corner on the grid; w unused
-    uvec4 children;  // references, see above
+    uint exponents;  // bytes 0..2: float exponent fields of the x, y, z grid spacing; byte 3:
+                     // the leaf children's triangle counts
+    uvec4 lo;        // xyz: byte c = child c's min corner on the grid; w: first interior
+                     // child, interior slots
+    uvec4 hi;        // xyz: byte c = child c's max corner on the grid; w: first triangle
 };
 
 // One triangle in BVH order, world space.
@@ -162,14 +173,13 @@ layout(set = BVH_SET, binding = BVH_BINDING_NODES) uniform usamplerBuffer bvh_no
 layout(set = BVH_SET, binding = BVH_BINDING_TRIANGLES) uniform usamplerBuffer bvh_triangle_texels;
 
 BvhNode bvh_load_node(uint i) {
-    int texel = int(4u * i);
+    int texel = int(3u * i);
     uvec4 head = texelFetch(bvh_node_texels, texel);
     BvhNode node;
     node.origin = uintBitsToFloat(head.xyz);
     node.exponents = head.w;
     node.lo = texelFetch(bvh_node_texels, texel + 1);
     node.hi = texelFetch(bvh_node_texels, texel + 2);
-    node.children = texelFetch(bvh_node_texels, texel + 3);
     return node;
 }
 
@@ -266,6 +276,24 @@ BVH_INLINE BvhNodePlanes bvh_node_planes(BvhNode node, BvhRayState r) {
 
 BVH_INLINE bool bvh_is_leaf(uint ref) {
     return (ref & BVH_LEAF_BIT) != 0u;
+}
+
+// The references of a node's four children (see "Layout" above), decoded from the first
+// interior child, the first triangle and what each slot holds.
+BVH_INLINE uvec4 bvh_child_refs(BvhNode node) {
+    uint next_node = node.lo.w & BVH_NODE_FIRST_MASK;
+    uint next_triangle = node.hi.w;
+    uvec4 refs;
+    for (uint c = 0u; c < BVH_WIDTH; ++c) {
+        bool interior = ((node.lo.w >> (BVH_INTERIOR_SHIFT + c)) & 1u) != 0u;
+        uint count = interior ? 0u : (node.exponents >> (BVH_LEAF_COUNTS_SHIFT + 2u * c)) & 3u;
+        uint leaf = count > 0u ? BVH_LEAF_BIT | (count << BVH_LEAF_COUNT_SHIFT) | next_triangle
+                               : BVH_LEAF_BIT;
+        refs[c] = interior ? next_node : leaf;
+        next_node += interior ? 1u : 0u;
+        next_triangle += count;
+    }
+    return refs;
 }
 
 // Watertight ray-triangle test; on a hit in (r.tmin, tmax) sets t and the barycentrics.
@@ -377,10 +405,11 @@ BVH_INLINE BvhEntered bvh_enter_children(BvhNode node, BvhRayState r, float tmax
     float e1 = bvh_child_entry(planes, 1u, r, tmax);
     float e2 = bvh_child_entry(planes, 2u, r, tmax);
     float e3 = bvh_child_entry(planes, 3u, r, tmax);
-    uint c0 = node.children.x;
-    uint c1 = node.children.y;
-    uint c2 = node.children.z;
-    uint c3 = node.children.w;
+    uvec4 refs = bvh_child_refs(node);
+    uint c0 = refs.x;
+    uint c1 = refs.y;
+    uint c2 = refs.z;
+    uint c3 = refs.w;
     bvh_order(e0, c0, e1, c1);
     bvh_order(e2, c2, e3, c3);
     bvh_order(e0, c0, e2, c2);
@@ -465,9 +494,9 @@ SHARED_END
 #ifdef __cplusplus
 #include <cstddef>
 namespace vkskel::shared {
-static_assert(sizeof(BvhNode) == 64);
+static_assert(sizeof(BvhNode) == 48);
 static_assert(offsetof(BvhNode, exponents) == 12 && offsetof(BvhNode, lo) == 16);
-static_assert(offsetof(BvhNode, hi) == 32 && offsetof(BvhNode, children) == 48);
+static_assert(offsetof(BvhNode, hi) == 32);
 static_assert(sizeof(BvhTriangle) == 48);
 static_assert(offsetof(BvhTriangle, v1) == 16 && offsetof(BvhTriangle, v2) == 32);
 static_assert(sizeof(BvhRay) == 32);

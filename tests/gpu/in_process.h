@@ -104,6 +104,8 @@ struct RenderOptions {
     uint32_t width = 64, height = 64, spp = 16, seed = 1;
     bool nee = true;
     glm::vec3 background{0.0f};
+    uint32_t pool_paths = 0;  // the wavefront's schedule: as RenderSettings
+    uint32_t bounces_per_submit = 8;
 };
 
 // Renders `scene` from `camera` as vkskel does, BRDF sampling; fails the test on a validation
@@ -121,6 +123,8 @@ inline Image render_in_process(const Scene& scene, const Camera& camera,
     settings.seed = options.seed;
     settings.nee = options.nee;
     settings.background = options.background;
+    settings.pool_paths = options.pool_paths;
+    settings.bounces_per_submit = options.bounces_per_submit;
     settings.camera = camera;
     Image image;
     {

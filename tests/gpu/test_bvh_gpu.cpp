@@ -117,7 +117,7 @@ std::vector<glm::vec3> corner_triangles() {
 TEST(BvhGpu, UnusedSlotEnteredFirstLeavesTheTraversalGoingOn) {
     std::vector<glm::vec3> positions = corner_triangles();
     Bvh bvh = build_bvh(positions);
-    ASSERT_EQ(bvh.nodes.at(0).children.w, shared::BVH_LEAF_BIT);
+    ASSERT_EQ(shared::bvh_child_refs(bvh.nodes.at(0)).w, shared::BVH_LEAF_BIT);
     glm::vec3 corner = bvh.nodes[0].origin;
     glm::vec3 direction = (positions[0] + positions[1] + positions[2]) / 3.0f - corner;
     shared::BvhRay ray{corner - direction, 0.0f, direction, 1e30f};

@@ -261,7 +261,7 @@ public:
             // Every child's decoded box holds all the geometry below it.
             vec3 lo, hi;
             shared::bvh_child_bounds(node, scale, c, lo, hi);
-            Bounds3 below = child(node.children[c], depth);
+            Bounds3 below = child(shared::bvh_child_refs(node)[c], depth);
             EXPECT_TRUE(inside(below, lo, hi)) << "node " << index << " child " << c;
             // ... and is tight: at most one grid step and the padding larger on each side.
             for (int axis = 0; axis < 3 && below.lo.x <= below.hi.x; ++axis) {
@@ -280,8 +280,8 @@ public:
     void expect_full(const BvhNode& node, uint32_t index) {
         bool unused = false, interior = false;
         for (uint32_t c = 0; c < shared::BVH_WIDTH; ++c) {
-            unused = unused || node.children[c] == shared::BVH_LEAF_BIT;
-            interior = interior || !shared::bvh_is_leaf(node.children[c]);
+            unused = unused || shared::bvh_child_refs(node)[c] == shared::BVH_LEAF_BIT;
+            interior = interior || !shared::bvh_is_leaf(shared::bvh_child_refs(node)[c]);
         }
         EXPECT_FALSE(unused && interior) << "node " << index << " has room left";
     }
@@ -562,7 +562,7 @@ TEST(Bvh, UnusedSlotEnteredFirstLeavesTheTraversalGoingOn) {
     Bvh bvh = build_bvh(p);
     expect_valid_structure(p, bvh);
     const BvhNode& root = bvh.nodes.at(0);
-    ASSERT_EQ(root.children.w, shared::BVH_LEAF_BIT);
+    ASSERT_EQ(shared::bvh_child_refs(root).w, shared::BVH_LEAF_BIT);
     // A ray through that corner first, then onto the first triangle's centroid: the unused
     // slot sorts nearest, and the traversal must go on to the triangle.
     vec3 corner = root.origin;
