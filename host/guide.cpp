@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 
 #include "host/error.h"
 #include "host/light_power.h"
@@ -50,11 +51,11 @@ skeleton::Visibility bvh_visibility(const Bvh& bvh) {
     };
 }
 
-
 // The kernels' arrays: node grid and (point, guided) per (node, guided light). A node that sees
 // the light is not guided toward it: next-event estimation covers that light there, and a lobe
 // would only spend samples that miss it (measured on the open box of tests/gpu/test_guidance).
-void fill_gpu_arrays(const skeleton::Result& r, const skeleton::ImportancePoints& points, Guide& g) {
+void fill_gpu_arrays(const skeleton::Result& r, const skeleton::ImportancePoints& points,
+                     Guide& g) {
     g.node_grid = r.node_grid;
     g.importance.resize(points.points.size());
     for (size_t i = 0; i < points.points.size(); ++i) {
@@ -110,16 +111,27 @@ skeleton::ImportancePoints guide_importance(const skeleton::SkeletonGraph& graph
     return skeleton::compute_importance(graph, positions, bvh_visibility(bvh));
 }
 
-Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& options) {
+namespace {
+
+// Whether every node reaches every light through the skeleton and sees it.
+bool every_node_sees_every_light(const skeleton::ImportancePoints& points) {
+    for (size_t i = 0; i < points.points.size(); ++i)
+        if (!points.valid[i] || !points.sees_light[i]) return false;
+    return true;
+}
+
+// The skeleton at `voxels` and its importance points.
+Guide build_guide_at(const Scene& scene, const Bvh& bvh, const GuideOptions& options, int voxels) {
     Guide guide;
     skeleton::Options so;
-    so.voxels = options.voxels;
+    so.voxels = voxels;
     so.required_seeds = 1;
     skeleton::Result r;
     try {
         float voxel_size = skeleton::make_grid(scene.positions, so.voxels).voxel_size;
         guide.lights = guide_lights(scene, voxel_size);
-        if (guide.lights.size() > shared::GUIDE_MAX_LOBES) guide.lights.resize(shared::GUIDE_MAX_LOBES);
+        if (guide.lights.size() > shared::GUIDE_MAX_LOBES)
+            guide.lights.resize(shared::GUIDE_MAX_LOBES);
         std::vector<glm::vec3> seeds = {options.camera.position};
         for (const auto& l : guide.lights) seeds.push_back(l.position);
         r = skeleton::build_skeleton(scene.positions, seeds, so);
@@ -131,12 +143,41 @@ Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& option
     auto start = std::chrono::steady_clock::now();
     skeleton::ImportancePoints points = guide_importance(r.graph, guide.lights, bvh);
     guide.seconds_importance = seconds_since(start);
+    guide.sees_every_light = every_node_sees_every_light(points);
     fill_gpu_arrays(r, points, guide);
     guide.stats = skeleton_stats(r);
     return guide;
 }
 
-void set_guide_params(shared::RenderParams& params, const Guide& guide, const GuideOptions& options) {
+}  // namespace
+
+Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& options) {
+    if (options.voxels <= kGuideProbeVoxels)
+        return build_guide_at(scene, bvh, options, options.voxels);
+    // A coarse probe first. Where each of its nodes reaches and sees each light, next-event
+    // estimation covers them all and no lobe would be sampled: the full skeleton would buy
+    // nothing. A probe that fails, or whose void falls apart (a light out of some node's
+    // reach: a door gap that the coarse grid closes), decides nothing.
+    std::optional<Guide> probe;
+    try {
+        probe = build_guide_at(scene, bvh, options, kGuideProbeVoxels);
+    } catch (const Error&) {
+    }
+    if (probe && probe->sees_every_light) {
+        probe->probe_only = true;
+        return std::move(*probe);
+    }
+    Guide guide = build_guide_at(scene, bvh, options, options.voxels);
+    if (probe) {
+        guide.seconds_voxelize += probe->seconds_voxelize;
+        guide.seconds_skeleton += probe->seconds_skeleton;
+        guide.seconds_importance += probe->seconds_importance;
+    }
+    return guide;
+}
+
+void set_guide_params(shared::RenderParams& params, const Guide& guide,
+                      const GuideOptions& options) {
     uint32_t count = uint32_t(guide.lights.size());
     params.guide_origin = glm::vec4(guide.origin, guide.voxel_size);
     params.guide_dims = glm::uvec4(glm::uvec3(guide.dims), count);
@@ -146,7 +187,8 @@ void set_guide_params(shared::RenderParams& params, const Guide& guide, const Gu
     params.guide_weights = glm::vec4(0.0f);
     for (uint32_t i = 0; i < count; ++i)
         params.guide_weights[i] = float(total > 0 ? guide.lights[i].power / total : 1.0 / count);
-    params.image.w |= shared::RENDER_GUIDE | (options.visibility ? shared::RENDER_GUIDE_VISIBILITY : 0u);
+    params.image.w |=
+        shared::RENDER_GUIDE | (options.visibility ? shared::RENDER_GUIDE_VISIBILITY : 0u);
 }
 
 }  // namespace vkskel

@@ -137,6 +137,10 @@ RenderState open_render(const Options& options, const std::vector<std::string>& 
         state.guide =
             std::make_unique<Guide>(build_guide(state.scene, bvh, state.settings.guide_options));
         state.settings.guide = state.guide.get();
+        if (state.guide->probe_only && !options.quiet)
+            std::cerr << "vkskel: skeleton: every node of the " << kGuideProbeVoxels
+                      << "-voxel probe sees every light; nothing to guide toward, the full "
+                         "skeleton is skipped\n";
     }
 
     t = monotonic_seconds();

@@ -1,5 +1,6 @@
 // The renderer end to end: the sample models load and render cleanly (validation layers on),
 // the files record what the run did, --time stops a render, SIGINT writes the image so far.
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "host/guide.h"
 #include "host/output_exr.h"
 #include "support/run_vkskel.h"
 
@@ -108,10 +110,12 @@ TEST(Render, SkeletonLayerShowsTheNodes) {
 }
 
 // Every surface the camera sees maps to a node: the lookup steps out of the solid band of voxels
-// the surface touches. (Half a voxel off the surface, 96% of the door's pixels found none.)
+// the surface touches. (Half a voxel off the surface, 96% of the door's pixels found none.) On
+// the scenes that guidance works on: the Cornell box renders with the coarse probe's skeleton,
+// which guides nothing (see below).
 TEST(Render, EverySurfaceMapsToANode) {
     TempDir dir;
-    for (const char* scene : {"door", "corridor", "cornell-box"}) {
+    for (const char* scene : {"door", "corridor"}) {
         const std::string path = std::string(VKSKEL_SCENES_DIR) + "/" + scene + ".gltf";
         RunResult run = run_vkskel("--scene " + path + " --out " + dir.file("n.exr") +
                                    " --width 64 --spp 1 --quiet");
@@ -126,6 +130,28 @@ TEST(Render, EverySurfaceMapsToANode) {
         EXPECT_GT(hits, image.depth.size() / 2) << scene;
         EXPECT_LT(double(none), 0.05 * double(hits)) << scene;
     }
+}
+
+// The coarse probe decides whether the full skeleton is built: in the Cornell box every node sees
+// the light, and the run says so and keeps the probe's 32-voxel grid; in the door scene the
+// probe's door gap closes, so it decides nothing and the full 128-voxel skeleton is built.
+TEST(Render, ProbeSkipsTheSkeletonOnlyWhereNothingIsGuided) {
+    TempDir dir;
+    auto longest_axis = [&](const char* scene, std::string& stderr_text) {
+        const std::string path = std::string(VKSKEL_SCENES_DIR) + "/" + scene + ".gltf";
+        RunResult run = run_vkskel("--scene " + path + " --out " + dir.file("p.exr") +
+                                   " --width 16 --spp 1 --stats " + dir.file("p.json"));
+        EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+        stderr_text = run.stderr_text;
+        std::ifstream in(dir.file("p.json"));
+        auto grid = nlohmann::json::parse(in)["skeleton"]["grid"];
+        return std::max({grid[0].get<int>(), grid[1].get<int>(), grid[2].get<int>()});
+    };
+    std::string cornell_text, door_text;
+    EXPECT_EQ(longest_axis("cornell-box", cornell_text), kGuideProbeVoxels + 2);
+    EXPECT_NE(cornell_text.find("the full skeleton is skipped"), std::string::npos) << cornell_text;
+    EXPECT_EQ(longest_axis("door", door_text), 128 + 2);
+    EXPECT_EQ(door_text.find("skipped"), std::string::npos) << door_text;
 }
 
 // `vkskel skeleton` writes the graph with each node's importance points, the void grid and the
