@@ -176,6 +176,11 @@ Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& option
     return guide;
 }
 
+bool guides_anything(const Guide& guide) {
+    return std::any_of(guide.importance.begin(), guide.importance.end(),
+                       [](const glm::vec4& point) { return point.w > 0.0f; });
+}
+
 void set_guide_params(shared::RenderParams& params, const Guide& guide,
                       const GuideOptions& options) {
     uint32_t count = uint32_t(guide.lights.size());
@@ -187,8 +192,11 @@ void set_guide_params(shared::RenderParams& params, const Guide& guide,
     params.guide_weights = glm::vec4(0.0f);
     for (uint32_t i = 0; i < count; ++i)
         params.guide_weights[i] = float(total > 0 ? guide.lights[i].power / total : 1.0 / count);
-    params.image.w |=
-        shared::RENDER_GUIDE | (options.visibility ? shared::RENDER_GUIDE_VISIBILITY : 0u);
+    // The lobes stay off where no node has one: the kernels then shade as BRDF sampling does,
+    // at its cost (the node grid still serves the skeleton layer).
+    if (guides_anything(guide))
+        params.image.w |=
+            shared::RENDER_GUIDE | (options.visibility ? shared::RENDER_GUIDE_VISIBILITY : 0u);
 }
 
 }  // namespace vkskel

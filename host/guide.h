@@ -62,6 +62,9 @@ skeleton::ImportancePoints guide_importance(const skeleton::SkeletonGraph& graph
 // the probe is the guide (probe_only; its seconds are the build's). Throws Error on bad input.
 Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& options);
 
+// Whether some node has a lobe toward some light.
+bool guides_anything(const Guide& guide);
+
 // Fills the guidance fields of the kernels' parameters.
 void set_guide_params(shared::RenderParams& params, const Guide& guide,
                       const GuideOptions& options);

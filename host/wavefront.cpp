@@ -57,7 +57,7 @@ shared::RenderParams make_render_params(const RenderSettings& s, uint32_t light_
     const Camera& c = s.camera;
     glm::vec3 right = glm::normalize(glm::cross(c.forward, c.up));
     glm::vec3 up = glm::cross(right, c.forward);
-    shared::RenderParams p;
+    shared::RenderParams p{};
     p.camera_position = glm::vec4(c.position, std::tan(0.5f * c.yfov));
     p.camera_forward = glm::vec4(glm::normalize(c.forward), float(s.width) / float(s.height));
     p.camera_right = glm::vec4(right, 0.0f);

@@ -61,15 +61,15 @@ for scene in $scenes; do
       read -r e secs guide < <(render "$scene-$method-$spp" "$scene" --sampling "$method" --spp "$spp")
       err[$method-$spp]=$e
       [[ $method == brdf && $spp == 64 ]] && budget=$secs
-      [[ $method == mis ]] && build=$guide
+      [[ $method == mis ]] && build_seconds=$guide
     done
   done
   # Equal time: mis gets brdf's 64-spp render time less its skeleton build.
-  mis_time=$(awk -v b="$budget" -v g="$build" 'BEGIN {t = b - g; if (t < 0.05) t = 0.05; print t}')
+  mis_time=$(awk -v b="$budget" -v g="$build_seconds" 'BEGIN {t = b - g; if (t < 0.05) t = 0.05; print t}')
   read -r e_mis _ _ < <(render "$scene-mis-time" "$scene" --sampling mis --spp 1048576 --time "$mis_time")
   ratio=$(awk -v m="$e_mis" -v b="${err[brdf-64]}" 'BEGIN {printf "%.3f", m / b}')
   printf '%-12s %-6s %9.4g %9.4g %9.4g %10.4g %10s %8s\n' "$scene" brdf "${err[brdf-16]}" "${err[brdf-64]}" "${err[brdf-256]}" "${err[brdf-64]}" 1 -
-  printf '%-12s %-6s %9.4g %9.4g %9.4g %10.4g %10s %8s\n' "$scene" mis "${err[mis-16]}" "${err[mis-64]}" "${err[mis-256]}" "$e_mis" "$ratio" "$build"
+  printf '%-12s %-6s %9.4g %9.4g %9.4g %10.4g %10s %8s\n' "$scene" mis "${err[mis-16]}" "${err[mis-64]}" "${err[mis-256]}" "$e_mis" "$ratio" "$build_seconds"
   unset err
 done
 

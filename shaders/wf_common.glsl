@@ -196,7 +196,7 @@ vec3 shading_normal_at(SurfaceHit hit, Material m) {
 // when there is none. The voxels a surface touches are solid, and the band they form reaches up
 // to sqrt(3) voxels along the normal, so the lookup steps out by half a voxel up to two voxels.
 int guide_node(vec3 position, vec3 side_normal) {
-    if ((params.image.w & RENDER_GUIDE) == 0u) return -1;
+    if (params.guide_dims.x == 0u) return -1;  // no skeleton
     float voxel = params.guide_origin.w;
     for (int step = 1; step <= 4; ++step) {
         vec3 p = position + (0.5f * float(step) * voxel) * side_normal;

@@ -20,8 +20,12 @@
 namespace vkskel::test {
 namespace {
 
+std::string scene_file(const char* name) {
+    return std::string(VKSKEL_SCENES_DIR) + "/" + name + ".gltf";
+}
+
 std::string cornell() {
-    return std::string(VKSKEL_SCENES_DIR) + "/cornell-box.gltf";
+    return scene_file("cornell-box");
 }
 
 class SampleModel : public ::testing::TestWithParam<std::string> {};
@@ -46,19 +50,33 @@ INSTANTIATE_TEST_SUITE_P(Samples, SampleModel,
                                            "SimpleMeshes.gltf", "Box.gltf", "BoxInterleaved.glb",
                                            "CornellBox.glb"));
 
+// A run of vkskel on `scene` writing dir's out.exr and its --stats object (parsed when the run
+// succeeded).
+struct StatsRun {
+    RunResult run;
+    nlohmann::json stats;
+};
+
+StatsRun run_with_stats(const TempDir& dir, const std::string& scene, const std::string& options) {
+    StatsRun r;
+    r.run = run_vkskel("--scene " + scene + " --out " + dir.file("out.exr") + " --stats " +
+                       dir.file("stats.json") + " " + options);
+    if (r.run.exit_code == 0)
+        r.stats = nlohmann::json::parse(std::ifstream(dir.file("stats.json")));
+    return r;
+}
+
 TEST(Render, ExrAndStatsRecordTheRun) {
     TempDir dir;
-    RunResult run =
-        run_vkskel("--scene " + cornell() + " --out " + dir.file("c.exr") + " --stats " +
-                   dir.file("s.json") + " --width 16 --spp 3 --seed 5 --quiet --sampling brdf");
+    auto [run, stats] =
+        run_with_stats(dir, cornell(), "--width 16 --spp 3 --seed 5 --quiet --sampling brdf");
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     ImageMetadata meta;
-    Image image = read_exr(dir.file("c.exr"), &meta);
+    Image image = read_exr(dir.file("out.exr"), &meta);
     EXPECT_EQ(meta.spp, 3u);
     EXPECT_EQ(meta.seed, 5u);
     EXPECT_EQ(meta.sampling, "brdf");
     EXPECT_FALSE(image.albedo.empty() || image.normal.empty() || image.depth.empty());
-    auto stats = nlohmann::json::parse(std::ifstream(dir.file("s.json")));
     EXPECT_EQ(stats["spp"], 3);
     EXPECT_GT(stats["rays"]["extension"].get<double>(), 16 * 16 * 3 - 1);
     EXPECT_GT(stats["rays"]["shadow"].get<double>(), 0);
@@ -71,11 +89,9 @@ TEST(Render, ExrAndStatsRecordTheRun) {
 // they take most of the render's wall time and no more than all of it.
 TEST(Render, StatsTimeEveryKernel) {
     TempDir dir;
-    RunResult run =
-        run_vkskel("--scene " + cornell() + " --out " + dir.file("c.exr") + " --stats " +
-                   dir.file("s.json") + " --width 64 --spp 4 --quiet --sampling brdf");
+    auto [run, stats] =
+        run_with_stats(dir, cornell(), "--width 64 --spp 4 --quiet --sampling brdf");
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
-    auto stats = nlohmann::json::parse(std::ifstream(dir.file("s.json")));
     ASSERT_TRUE(stats.contains("kernels"));
     double sum = 0;
     for (const char* kernel : {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits", "wf_shade",
@@ -93,7 +109,7 @@ TEST(Render, StatsTimeEveryKernel) {
 // door scene with guidance, no layer without it.
 TEST(Render, SkeletonLayerShowsTheNodes) {
     TempDir dir;
-    std::string door = std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
+    std::string door = scene_file("door");
     RunResult run = run_vkskel("--scene " + door + " --out " + dir.file("g.exr") +
                                " --width 32 --spp 1 --quiet");
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
@@ -116,8 +132,7 @@ TEST(Render, SkeletonLayerShowsTheNodes) {
 TEST(Render, EverySurfaceMapsToANode) {
     TempDir dir;
     for (const char* scene : {"door", "corridor"}) {
-        const std::string path = std::string(VKSKEL_SCENES_DIR) + "/" + scene + ".gltf";
-        RunResult run = run_vkskel("--scene " + path + " --out " + dir.file("n.exr") +
+        RunResult run = run_vkskel("--scene " + scene_file(scene) + " --out " + dir.file("n.exr") +
                                    " --width 64 --spp 1 --quiet");
         ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
         Image image = read_exr(dir.file("n.exr"));
@@ -138,13 +153,10 @@ TEST(Render, EverySurfaceMapsToANode) {
 TEST(Render, ProbeSkipsTheSkeletonOnlyWhereNothingIsGuided) {
     TempDir dir;
     auto longest_axis = [&](const char* scene, std::string& stderr_text) {
-        const std::string path = std::string(VKSKEL_SCENES_DIR) + "/" + scene + ".gltf";
-        RunResult run = run_vkskel("--scene " + path + " --out " + dir.file("p.exr") +
-                                   " --width 16 --spp 1 --stats " + dir.file("p.json"));
+        auto [run, stats] = run_with_stats(dir, scene_file(scene), "--width 16 --spp 1");
         EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
         stderr_text = run.stderr_text;
-        std::ifstream in(dir.file("p.json"));
-        auto grid = nlohmann::json::parse(in)["skeleton"]["grid"];
+        auto grid = stats["skeleton"]["grid"];
         return std::max({grid[0].get<int>(), grid[1].get<int>(), grid[2].get<int>()});
     };
     std::string cornell_text, door_text;
@@ -154,11 +166,25 @@ TEST(Render, ProbeSkipsTheSkeletonOnlyWhereNothingIsGuided) {
     EXPECT_EQ(door_text.find("skipped"), std::string::npos) << door_text;
 }
 
+// Where nothing is guided (the Cornell box) mis renders exactly what brdf renders, the lobes
+// being off; where something is (the door scene), the same seed gives another image.
+TEST(Render, MisIsBrdfExactlyWhereNothingIsGuided) {
+    TempDir dir;
+    auto image = [&](const char* scene, const char* sampling) {
+        RunResult run = run_vkskel("--scene " + scene_file(scene) + " --out " + dir.file("m.exr") +
+                                   " --width 32 --spp 2 --seed 3 --quiet --sampling " + sampling);
+        EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+        return read_exr(dir.file("m.exr")).rgb;
+    };
+    EXPECT_EQ(image("cornell-box", "mis"), image("cornell-box", "brdf"));
+    EXPECT_NE(image("door", "mis"), image("door", "brdf"));
+}
+
 // `vkskel skeleton` writes the graph with each node's importance points, the void grid and the
 // stats object of DESIGN.md §3.
 TEST(SkeletonCommand, WritesPlyVoidAndStats) {
     TempDir dir;
-    std::string door = std::string(VKSKEL_SCENES_DIR) + "/door.gltf";
+    std::string door = scene_file("door");
     RunResult run =
         run_vkskel("skeleton --scene " + door + " --voxels 48 --out " + dir.file("s.ply") +
                        " --void " + dir.file("v.raw") + " --stats " + dir.file("s.json"),
