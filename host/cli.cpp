@@ -144,6 +144,7 @@ struct RenderText {
     std::string c_skel = "0.5", strength = "2", voxels = "128", exposure = "0", background = "0";
     std::string preview_frames;
     bool no_nee = false;
+    bool skeleton_visibility = false;
     bool no_skeleton_visibility = false;
 };
 
@@ -209,8 +210,13 @@ void CommandLine::add_render_options() {
         ->type_name("S");
     a.add_option("--voxels", m_text.voxels, "voxels along the longest axis (default 128)")
         ->type_name("N");
+    auto* visibility = a.add_flag(
+        "--skeleton-visibility", m_text.skeleton_visibility,
+        "leave the skeleton lobe out where its importance point is hidden from the vertex (a "
+        "shadow ray per guided vertex; off by default)");
     a.add_flag("--no-skeleton-visibility", m_text.no_skeleton_visibility,
-               "keep the skeleton lobe where its importance point is hidden from the vertex");
+               "keep the skeleton lobe where its importance point is hidden (the default)")
+        ->excludes(visibility);
     a.add_option("--device", m_render.device, "auto, cpu, gpu or a device index (default auto)")
         ->type_name("auto|cpu|gpu|INDEX");
     a.add_flag("--list-devices", m_render.list_devices, "list the Vulkan devices and exit");
@@ -272,7 +278,7 @@ Options CommandLine::finish_render() const {
     o.max_depth = parse_integer<uint32_t>("--max-depth", t.max_depth, 1, kMaxDepthLimit);
     o.nee = !t.no_nee;
     o.background = parse_background(t.background);
-    o.skeleton_visibility = !t.no_skeleton_visibility;
+    o.skeleton_visibility = t.skeleton_visibility;
     if (o.sampling != "brdf" && o.sampling != "skeleton" && o.sampling != "mis")
         throw Error("--sampling must be brdf, skeleton or mis (got '" + o.sampling + "')");
     o.c_skel = float(parse_real_in("--c-skel", t.c_skel, 0.0, 1.0));

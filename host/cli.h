@@ -31,7 +31,8 @@ struct Options {
     uint32_t max_depth = 64;         // --max-depth: a hard cap only; Russian roulette ends paths
     bool nee = true;                 // off with --no-nee
     std::array<float, 3> background{};  // --background R,G,B: radiance of escaped rays
-    bool skeleton_visibility = true; // off with --no-skeleton-visibility: no shadow ray to imp_n
+    // --skeleton-visibility: a shadow ray to imp_n before the lobe is used (off by default).
+    bool skeleton_visibility = false;
     std::string sampling = "mis";    // --sampling brdf|skeleton|mis
     float c_skel = 0.5f;             // --c-skel: probability of the skeleton lobe
     float skeleton_strength = 2.0f;  // --skeleton-strength

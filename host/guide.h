@@ -23,10 +23,10 @@ struct GuideLight {
 
 struct GuideOptions {
     int voxels = 128;
-    float c = 0.5f;          // probability of the skeleton lobe
-    float exponent = 2.0f;   // s of the power-cosine lobe
-    bool visibility = true;  // fall back to the BRDF where imp_n is not visible
-    Camera camera;           // its empty component is kept
+    float c = 0.5f;           // probability of the skeleton lobe
+    float exponent = 2.0f;    // s of the power-cosine lobe
+    bool visibility = false;  // fall back to the BRDF where imp_n is not visible
+    Camera camera;            // its empty component is kept
 };
 
 struct Guide {

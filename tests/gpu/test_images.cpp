@@ -128,6 +128,9 @@ std::vector<Strategy> strategies() {
     std::vector<Strategy> all;
     for (const auto& scene : SCENES) all.push_back({scene, "--sampling mis"});
     for (const auto& scene : SCENES) all.push_back({scene, "--sampling skeleton"});
+    // The lobe's visibility fallback (off by default) changes where the lobe is used.
+    all.push_back({"door", "--sampling mis --skeleton-visibility"});
+    all.push_back({"corridor", "--sampling mis --skeleton-visibility"});
     all.push_back({"cornell-box", "--sampling mis --no-nee"});
     all.push_back({"glossy", "--sampling mis --no-nee"});
     return all;

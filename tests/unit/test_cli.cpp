@@ -349,12 +349,18 @@ TEST(Cli, Version) {
 namespace vkskel {
 namespace {
 
-// The skeleton's visibility fallback is on by default and off with its flag.
+// The skeleton's visibility fallback is off by default (measured: it costs up to a fifth of the
+// render time and reduces no error), on with its flag; --no-skeleton-visibility says the default.
 TEST(Cli, SkeletonVisibilityFlag) {
     const char* plain[] = {"vkskel", "--scene", "x.gltf"};
+    const char* on[] = {"vkskel", "--scene", "x.gltf", "--skeleton-visibility"};
     const char* off[] = {"vkskel", "--scene", "x.gltf", "--no-skeleton-visibility"};
-    EXPECT_TRUE(parse_command_line(3, plain).render.skeleton_visibility);
+    const char* both[] = {"vkskel", "--scene", "x.gltf", "--skeleton-visibility",
+                          "--no-skeleton-visibility"};
+    EXPECT_FALSE(parse_command_line(3, plain).render.skeleton_visibility);
+    EXPECT_TRUE(parse_command_line(4, on).render.skeleton_visibility);
     EXPECT_FALSE(parse_command_line(4, off).render.skeleton_visibility);
+    EXPECT_NE(parse_command_line(5, both).exit_code, 0);
 }
 
 }  // namespace
