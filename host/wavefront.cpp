@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <functional>
 
-#include "host/error.h"
 #include "shared/bvh.h"
 
 namespace vkskel {
@@ -23,6 +22,12 @@ std::vector<vk::DescriptorType> binding_types() {
     types[shared::BINDING_BVH_TRIANGLES] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
     return types;
+}
+
+// The settings with at least one bounce per submission (a wave must advance).
+RenderSettings with_valid_schedule(RenderSettings settings) {
+    settings.bounces_per_submit = std::max(settings.bounces_per_submit, 1u);
+    return settings;
 }
 
 uint32_t groups_for(uint32_t items) {
@@ -72,7 +77,7 @@ shared::RenderParams make_render_params(const RenderSettings& s, uint32_t light_
 Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t light_count,
                      const RenderSettings& settings)
     : m_device(device),
-      m_settings(settings),
+      m_settings(with_valid_schedule(settings)),
       m_light_count(light_count),
       m_pool(pool_size(device, settings)),
       m_kernels(device, KERNELS, binding_types(), sizeof(WavefrontPush),
@@ -98,16 +103,9 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
-    m_command_pool = vk::raii::CommandPool(
-        device.device(),
-        {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
-    m_commands = vk::raii::CommandBuffers(device.device(),
-                                          {*m_command_pool, vk::CommandBufferLevel::ePrimary, 1});
-    m_fence = vk::raii::Fence(device.device(), vk::FenceCreateInfo{});
     // Per submission: the camera and at most 6 dispatches per bounce, or the wave's end.
     if (settings.time_kernels)
-        m_timer = std::make_unique<KernelTimer>(device,
-                                                6 * std::max(settings.bounces_per_submit, 1u) + 1);
+        m_timer = std::make_unique<KernelTimer>(device, 6 * m_settings.bounces_per_submit + 1);
     // Clear the film and every counter once, before the first sample.
     device.submit_and_wait([&](vk::CommandBuffer cmd) {
         m_film.record_clear(cmd);
@@ -142,22 +140,16 @@ void Wavefront::render_pixels(uint32_t sample_index, uint32_t first_pixel, uint3
 }
 
 void Wavefront::submit(const std::function<void(vk::CommandBuffer)>& record) {
-    vk::CommandBuffer cmd = *m_commands[0];
-    cmd.reset();
-    cmd.begin({vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
-    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0, m_kernels.set(),
-                           {});
-    if (m_timer) m_timer->begin(cmd);
-    record(cmd);
-    // The host reads the queue counters (and, at the wave's end, the film) once it is done.
-    vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
-                        {}, to_host, {}, {});
-    cmd.end();
-    m_device.device().resetFences(*m_fence);
-    m_device.queue().submit(vk::SubmitInfo({}, {}, cmd), *m_fence);
-    if (m_device.device().waitForFences(*m_fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
-        throw Error("vkWaitForFences failed");
+    m_device.submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, m_kernels.layout(), 0,
+                               m_kernels.set(), {});
+        if (m_timer) m_timer->begin(cmd);
+        record(cmd);
+        // The host reads the queue counters (and, at the wave's end, the film) once it is done.
+        vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader,
+                            vk::PipelineStageFlagBits::eHost, {}, to_host, {}, {});
+    });
     if (m_timer) m_timer->collect();
 }
 
@@ -188,8 +180,7 @@ void Wavefront::record_wave_start(vk::CommandBuffer cmd, const WavefrontPush& pu
 // Records bounces from `first` on, at most bounces_per_submit and up to max_depth; returns the
 // next bounce. The last vertex (bounce max_depth) only collects emission.
 uint32_t Wavefront::record_bounces(vk::CommandBuffer cmd, WavefrontPush push, uint32_t first) {
-    uint32_t per_submit = std::max(m_settings.bounces_per_submit, 1u);
-    uint32_t end = std::min(first + per_submit, m_settings.max_depth + 1);
+    uint32_t end = std::min(first + m_settings.bounces_per_submit, m_settings.max_depth + 1);
     for (push.bounce = first; push.bounce < end; ++push.bounce) {
         // The extension rays, and the shadow rays of the last shade (independent of them).
         queue_args(cmd, push, 1u << shared::QUEUE_RAY | 1u << shared::QUEUE_SHADOW);

@@ -80,9 +80,6 @@ private:
     Kernels m_kernels;
     Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_shadow_queue;
     Film m_film;
-    vk::raii::CommandPool m_command_pool{nullptr};
-    vk::raii::CommandBuffers m_commands{nullptr};
-    vk::raii::Fence m_fence{nullptr};
     std::unique_ptr<KernelTimer> m_timer;  // null unless settings.time_kernels
 };
 

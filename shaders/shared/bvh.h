@@ -253,11 +253,15 @@ BVH_INLINE vec3 bvh_node_scale(uint exponents) {
                 uintBitsToFloat(((exponents >> 16) & 0xffu) << 23));
 }
 
+// The point on a node's grid whose coordinates are bytes c of `bytes` (one word per axis).
+BVH_INLINE vec3 bvh_grid_point(vec3 origin, vec3 scale, uvec3 bytes, uint c) {
+    return origin + vec3((bytes >> (8u * c)) & 0xffu) * scale;
+}
+
 // Child c's bounds, decoded from the node's grid (scale = bvh_node_scale(node.exponents)).
 BVH_INLINE void bvh_child_bounds(BvhNode node, vec3 scale, uint c, OUT(vec3) lo, OUT(vec3) hi) {
-    uint shift = 8u * c;
-    lo = node.origin + vec3((uvec3(node.lo) >> shift) & 0xffu) * scale;
-    hi = node.origin + vec3((uvec3(node.hi) >> shift) & 0xffu) * scale;
+    lo = bvh_grid_point(node.origin, scale, uvec3(node.lo), c);
+    hi = bvh_grid_point(node.origin, scale, uvec3(node.hi), c);
 }
 
 // The node's planes ordered for the ray: one select per axis serves all four children, and the
@@ -381,9 +385,8 @@ BVH_INLINE float bvh_min(float a, float b) {
 // unused slot (reference BVH_LEAF_BIT) is not told apart: the traversal takes that reference
 // for "nothing".
 BVH_INLINE float bvh_child_entry(BvhNodePlanes p, uint c, BvhRayState r, float tmax) {
-    uint shift = 8u * c;
-    vec3 near = p.origin + vec3((p.near >> shift) & 0xffu) * p.scale;
-    vec3 far = p.origin + vec3((p.far >> shift) & 0xffu) * p.scale;
+    vec3 near = bvh_grid_point(p.origin, p.scale, p.near, c);
+    vec3 far = bvh_grid_point(p.origin, p.scale, p.far, c);
     vec3 t_near = (near - r.origin) * r.inv_direction;
     vec3 t_far = (far - r.origin) * r.inv_direction;
     float t_enter = bvh_max(bvh_max(t_near.x, t_near.y), bvh_max(t_near.z, r.tmin));
