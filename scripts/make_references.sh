@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Renders the reference images of the image tests (tests/references/): each scene of scenes/
-# (<scene>.exr) and each model of the glTF sample folder ../shared/gltf-samples
-# (sample-<name>.exr, the models without lights under --background 1) at the tests' resolution
-# with many more samples than the tests take. Run it after a deliberate change of a scene or of
-# what the renderer computes, and commit the results. ONLY="name ..." limits it to those.
+# (<scene>.exr), the door and corridor without next-event estimation (<scene>-no-nee.exr) and
+# each model of the glTF sample folder ../shared/gltf-samples (sample-<name>.exr, the models
+# without lights under --background 1) at the tests' resolution with many more samples than the
+# tests take. Run it after a deliberate change of a scene or of what the renderer computes, and
+# commit the results. ONLY="name ..." limits it to those.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 spp=${SPP:-4096}
@@ -17,6 +18,16 @@ for scene in cornell-box door corridor glossy; do
   "$root/build/vkskel" --scene "$root/scenes/$scene.gltf" --width 64 --spp "$spp" --seed 1000 \
       --sampling brdf --quiet --out "$root/tests/references/$scene.exr"
   echo "tests/references/$scene.exr: $spp spp"
+done
+
+# The indirectly lit scenes without next-event estimation (<scene>-no-nee.exr): the reference
+# whose per-sample variance the NEE-off image tests take, since a short render of that
+# heavy-tailed estimator misjudges its own. Four times the samples: each is much noisier.
+for scene in door corridor; do
+  wanted "$scene-no-nee" || continue
+  "$root/build/vkskel" --scene "$root/scenes/$scene.gltf" --width 64 --spp "$((4 * spp))" \
+      --seed 1000 --sampling brdf --no-nee --quiet --out "$root/tests/references/$scene-no-nee.exr"
+  echo "tests/references/$scene-no-nee.exr: $((4 * spp)) spp"
 done
 
 # name, path under the samples folder, options (as tests/gpu/test_sample_images.cpp has them).

@@ -19,6 +19,7 @@ namespace {
 const std::vector<std::string> SCENES = {"cornell-box", "door", "corridor", "glossy"};
 const std::string RENDER = " --width 64 --quiet";
 const int BLOCK = 8;
+const int NEE_OFF_BLOCK = 16;
 // Per comparison; with a handful of comparisons the suite's false-alarm rate stays below 1e-4.
 const double ALPHA = 1e-5;
 
@@ -38,8 +39,8 @@ Render render(const TempDir& dir, const std::string& scene, const std::string& o
 }
 
 Comparison compare(const Render& test, const Render& ref,
-                   TestVariance variance = TestVariance::from_reference) {
-    return compare_images(test.image, test.spp, ref.image, ref.spp, BLOCK, variance);
+                   TestVariance variance = TestVariance::from_reference, int block = BLOCK) {
+    return compare_images(test.image, test.spp, ref.image, ref.spp, block, variance);
 }
 
 // A copy of the scene whose every emission is scaled by `factor` (through the strength).
@@ -105,10 +106,7 @@ TEST(ImageTest, SameSeedSameImage) {
 
 // Skeleton guidance changes the noise, never the expectation: --sampling mis and --sampling
 // skeleton on every scene, and NEE off where the noise is tame enough for a short render,
-// converge to the BRDF-sampled reference. (Without NEE the door's and
-// corridor's small lights are found by BRDF sampling alone: even --sampling brdf --no-nee fails
-// this comparison there at 256 spp, chi2 749 and 430 on 192 dof, from fireflies. The analytic
-// tests cover NEE off exactly.)
+// converge to the BRDF-sampled reference. (NEE off on the door and corridor: NeeOffImage.)
 struct Strategy {
     std::string scene, options;
 };
@@ -131,8 +129,35 @@ std::vector<Strategy> strategies() {
     // The lobe's visibility fallback (off by default) changes where the lobe is used.
     all.push_back({"door", "--sampling mis --skeleton-visibility"});
     all.push_back({"corridor", "--sampling mis --skeleton-visibility"});
-    all.push_back({"cornell-box", "--sampling mis --no-nee"});
-    all.push_back({"glossy", "--sampling mis --no-nee"});
+    for (const std::string scene : {"cornell-box", "glossy"}) {
+        all.push_back({scene, "--sampling mis --no-nee"});
+        all.push_back({scene, "--sampling skeleton --no-nee"});
+    }
+    all.push_back({"glossy", "--sampling brdf --no-nee"});
+    return all;
+}
+
+// Without next-event estimation the door's and corridor's small lights are found by BRDF
+// sampling alone: each strategy with NEE off, on more samples and in larger blocks, with the
+// per-sample variance of a NEE-off reference (tests/references/<scene>-no-nee.exr), must agree
+// with the NEE-on reference. So NEE on and off, and every sampler, converge to one image there.
+class NeeOffImage : public ::testing::TestWithParam<Strategy> {};
+
+TEST_P(NeeOffImage, AgreesWithNeeOnReference) {
+    TempDir dir;
+    const Strategy& s = GetParam();
+    Render test = render(dir, scene_path(s.scene), s.options + " --no-nee --seed 17 --spp 1024");
+    Render like = reference(s.scene + "-no-nee");
+    test.image = with_variance_at_least(test.image, test.spp, like.image, like.spp);
+    Comparison c = compare(test, reference(s.scene), TestVariance::own, NEE_OFF_BLOCK);
+    EXPECT_GT(c.p_value, ALPHA) << s.scene << " " << s.options << ": " << c.describe();
+}
+
+std::vector<Strategy> nee_off_strategies() {
+    std::vector<Strategy> all;
+    for (const std::string scene : {"door", "corridor"})
+        for (const std::string sampling : {"brdf", "mis", "skeleton"})
+            all.push_back({scene, "--sampling " + sampling});
     return all;
 }
 
@@ -145,6 +170,8 @@ std::string strategy_name(const ::testing::TestParamInfo<Strategy>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Strategies, GuidedImage, ::testing::ValuesIn(strategies()), strategy_name);
+INSTANTIATE_TEST_SUITE_P(Strategies, NeeOffImage, ::testing::ValuesIn(nee_off_strategies()),
+                         strategy_name);
 
 }  // namespace
 }  // namespace vkskel::test

@@ -34,17 +34,26 @@ BlockSum block_sum(const Image& image, int bx, int by, int block, int channel) {
 // where the reference saw none); for another estimator the larger of that and its own.
 Image with_reference_variance(const Image& test, uint32_t test_spp, const Image& ref,
                               uint32_t ref_spp, TestVariance source) {
+    if (source == TestVariance::own) return with_variance_at_least(test, test_spp, ref, ref_spp);
     Image v = test;
     double scale = double(ref_spp) / double(std::max(test_spp, 1u));
     for (size_t i = 0; i < v.variance.size(); ++i) {
         double scaled = scale * ref.variance[i];
-        bool same = source == TestVariance::from_reference && scaled > 0;
-        v.variance[i] = float(same ? scaled : std::max(scaled, double(test.variance[i])));
+        if (scaled > 0) v.variance[i] = float(scaled);
     }
     return v;
 }
 
 }  // namespace
+
+Image with_variance_at_least(const Image& test, uint32_t test_spp, const Image& like,
+                             uint32_t like_spp) {
+    Image v = test;
+    double scale = double(like_spp) / double(std::max(test_spp, 1u));
+    for (size_t i = 0; i < v.variance.size(); ++i)
+        v.variance[i] = float(std::max(scale * like.variance[i], double(test.variance[i])));
+    return v;
+}
 
 std::string Comparison::describe() const {
     std::ostringstream s;

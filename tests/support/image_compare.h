@@ -31,6 +31,12 @@ enum class TestVariance {
 Comparison compare_images(const Image& test, uint32_t test_spp, const Image& reference,
                           uint32_t reference_spp, int block, TestVariance variance);
 
+// The test's per-pixel variance, raised where smaller to the per-sample variance of a like
+// estimator (a reference of many more samples) scaled to the test's spp: a short render of a
+// heavy-tailed estimator misjudges its own.
+Image with_variance_at_least(const Image& test, uint32_t test_spp, const Image& like,
+                             uint32_t like_spp);
+
 // The mean of each channel over the image.
 double image_mean(const Image& image);
 
