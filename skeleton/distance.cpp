@@ -6,70 +6,70 @@ namespace vkskel::skeleton {
 
 namespace {
 
-constexpr int k_far = 0xFFFF;
+constexpr uint16_t k_far = 0xFFFF;
 
-// One line of the 1D min-plus pass, forward then backward, with 0 beyond both ends.
-template <class At>
-void relax_line(int n, At&& at) {
+// One x line of the 1D min-plus pass, forward then backward, with 0 beyond both ends.
+void relax_line(uint16_t* line, size_t n) {
+    auto relax = [](uint16_t& v, int& previous) {
+        previous = std::min<int>(v, previous + 1);
+        v = static_cast<uint16_t>(previous);
+    };
     int previous = 0;
-    for (int i = 0; i < n; ++i) {
-        uint16_t& v = at(i);
-        previous = std::min<int>(v, previous + 1);
-        v = static_cast<uint16_t>(previous);
-    }
+    for (size_t i = 0; i < n; ++i) relax(line[i], previous);
     previous = 0;
-    for (int i = n - 1; i >= 0; --i) {
-        uint16_t& v = at(i);
-        previous = std::min<int>(v, previous + 1);
-        v = static_cast<uint16_t>(previous);
-    }
+    for (size_t i = n; i-- > 0;) relax(line[i], previous);
+}
+
+// The same pass along y or z, a whole row of x at a time so that memory is read in order:
+// `count` rows of n values, `stride` apart (values are below k_far after the x pass).
+void relax_rows(uint16_t* first, size_t n, size_t count, size_t stride) {
+    auto relax = [n](uint16_t* row, const uint16_t* previous) {
+        for (size_t x = 0; x < n; ++x)
+            row[x] = std::min<uint16_t>(row[x], static_cast<uint16_t>(previous[x] + 1));
+    };
+    auto clamp_to_one = [n](uint16_t* row) {
+        for (size_t x = 0; x < n; ++x) row[x] = std::min<uint16_t>(row[x], 1);
+    };
+    clamp_to_one(first);
+    for (size_t i = 1; i < count; ++i) relax(first + i * stride, first + (i - 1) * stride);
+    clamp_to_one(first + (count - 1) * stride);
+    for (size_t i = count - 1; i-- > 0;) relax(first + i * stride, first + (i + 1) * stride);
 }
 
 }  // namespace
 
 std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& void_mask,
                                    WorkerPool& pool) {
-    const size_t nx = static_cast<size_t>(dims.x), ny = static_cast<size_t>(dims.y);
+    const size_t nx = static_cast<size_t>(dims.x), ny = static_cast<size_t>(dims.y),
+                 nz = static_cast<size_t>(dims.z);
     const size_t plane = nx * ny;
     std::vector<uint16_t> d(void_mask.size());
-    // x lines, plane by plane (0 off the void, "far" on it).
-    pool.for_chunks(static_cast<size_t>(dims.z), 2, [&](int, size_t begin, size_t end) {
+    // x lines, then y lines, plane by plane (0 off the void, "far" on it).
+    pool.for_chunks(nz, 2, [&](int, size_t begin, size_t end) {
         for (size_t z = begin; z < end; ++z) {
             for (size_t y = 0; y < ny; ++y) {
                 const size_t row = (y + ny * z) * nx;
                 for (size_t x = 0; x < nx; ++x) d[row + x] = void_mask[row + x] ? k_far : 0;
-                relax_line(dims.x,
-                           [&](int x) -> uint16_t& { return d[row + static_cast<size_t>(x)]; });
+                relax_line(&d[row], nx);
             }
+            relax_rows(&d[plane * z], nx, ny, nx);
         }
     });
-    // y lines, plane by plane.
-    pool.for_chunks(static_cast<size_t>(dims.z), 2, [&](int, size_t begin, size_t end) {
-        for (size_t z = begin; z < end; ++z) {
-            for (size_t x = 0; x < nx; ++x) {
-                relax_line(dims.y, [&](int y) -> uint16_t& {
-                    return d[x + nx * static_cast<size_t>(y) + plane * z];
-                });
-            }
-        }
-    });
-    // z lines, by y rows.
+    // z lines, a block of rows of every plane per thread.
     pool.for_chunks(ny, 2, [&](int, size_t begin, size_t end) {
-        for (size_t y = begin; y < end; ++y) {
-            for (size_t x = 0; x < nx; ++x) {
-                relax_line(dims.z, [&](int z) -> uint16_t& {
-                    return d[x + nx * y + plane * static_cast<size_t>(z)];
-                });
-            }
-        }
+        relax_rows(&d[begin * nx], (end - begin) * nx, nz, plane);
     });
     return d;
 }
 
-std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance) {
-    const int64_t sx = 1, sy = dims.x, sz = static_cast<int64_t>(dims.x) * dims.y;
-    const int64_t steps[6] = {-sx, sx, -sy, sy, -sz, sz};
-    // Ball centres, bucketed by radius: voxels with no 6-neighbour at D + 1.
+namespace {
+
+// Ball centres, bucketed by radius: voxels with no 6-neighbour at D + 1 (whose ball is not
+// inside a neighbour's).
+std::vector<std::vector<uint32_t>> ball_centres(glm::ivec3 dims,
+                                                const std::vector<uint16_t>& distance) {
+    const int64_t sy = dims.x, sz = static_cast<int64_t>(dims.x) * dims.y;
+    const int64_t steps[6] = {-1, 1, -sy, sy, -sz, sz};
     uint16_t max_radius = 0;
     for (uint16_t v : distance) max_radius = std::max(max_radius, v);
     std::vector<std::vector<uint32_t>> centres(static_cast<size_t>(max_radius) + 1);
@@ -95,37 +95,50 @@ std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& 
             }
         }
     }
-    // Per voxel, Ω in the high half and 1 + the best remaining reach seen (0: never reached) in
-    // the low half: one load per neighbour.
-    std::vector<uint32_t> state(distance.size(), 0);
+    return centres;
+}
+
+// Paints Ω ball by ball, largest radius first. Reach holds per voxel 1 + the best remaining
+// reach seen (0: never reached); it must hold the largest radius. The BFS reads only it, so a
+// narrow type keeps its working set small.
+template <class Reach>
+std::vector<uint16_t> paint_balls(glm::ivec3 dims,
+                                  const std::vector<std::vector<uint32_t>>& centres) {
+    const int64_t sy = dims.x, sz = static_cast<int64_t>(dims.x) * dims.y;
+    const int64_t steps[6] = {-1, 1, -sy, sy, -sz, sz};
+    const size_t voxels = static_cast<size_t>(sz) * static_cast<size_t>(dims.z);
+    std::vector<Reach> reach(voxels, 0);
+    std::vector<uint16_t> omega(voxels, 0);
     std::vector<uint32_t> frontier, next;
-    for (int radius = max_radius; radius >= 1; --radius) {
-        const uint32_t here = static_cast<uint32_t>(radius) << 16;
-        // Seed the centres of this radius with reach radius - 1.
+    // Marks w reached with remaining reach r - 1 by a ball of this radius, when that is more.
+    auto reach_voxel = [&](uint32_t w, uint32_t r, uint16_t radius, std::vector<uint32_t>& out) {
+        if (reach[w] >= r) return;
+        if (reach[w] == 0) omega[w] = radius;
+        reach[w] = static_cast<Reach>(r);
+        out.push_back(w);
+    };
+    for (size_t radius = centres.size() - 1; radius >= 1; --radius) {
+        const uint16_t here = static_cast<uint16_t>(radius);
         frontier.clear();
-        for (uint32_t c : centres[radius]) {
-            if ((state[c] & 0xFFFF) >= static_cast<uint32_t>(radius)) continue;
-            state[c] = (state[c] ? state[c] & 0xFFFF0000u : here) | static_cast<uint32_t>(radius);
-            frontier.push_back(c);
-        }
+        for (uint32_t c : centres[radius]) reach_voxel(c, here, here, frontier);
         // BFS layer by layer, the reach dropping by one per layer; balls stay in the grid.
-        for (uint32_t r = static_cast<uint32_t>(radius) - 1; r > 0 && !frontier.empty(); --r) {
+        for (uint32_t r = here - 1u; r > 0 && !frontier.empty(); --r) {
             next.clear();
-            for (uint32_t v : frontier) {
-                for (int64_t s : steps) {
-                    const uint32_t w = static_cast<uint32_t>(v + s);
-                    const uint32_t old = state[w];
-                    if ((old & 0xFFFF) >= r) continue;
-                    state[w] = (old ? old & 0xFFFF0000u : here) | r;
-                    next.push_back(w);
-                }
-            }
+            for (uint32_t v : frontier)
+                for (int64_t s : steps) reach_voxel(static_cast<uint32_t>(v + s), r, here, next);
             frontier.swap(next);
         }
     }
-    std::vector<uint16_t> omega(distance.size());
-    for (size_t i = 0; i < omega.size(); ++i) omega[i] = static_cast<uint16_t>(state[i] >> 16);
     return omega;
+}
+
+}  // namespace
+
+std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance,
+                                  bool wide_reach) {
+    const auto centres = ball_centres(dims, distance);
+    if (wide_reach || centres.size() > 0x100) return paint_balls<uint16_t>(dims, centres);
+    return paint_balls<uint8_t>(dims, centres);
 }
 
 uint16_t DistanceMaps::face_max(const std::vector<uint16_t>& map, glm::ivec3 dims, glm::ivec3 k) {

@@ -19,8 +19,10 @@ std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& 
 // Ω per voxel: max{ D(y) : d1(x, y) < D(y) } on the void, 0 elsewhere. Ball centres by
 // decreasing radius, one multi-source BFS per radius that carries the remaining reach and
 // skips voxels already reached with at least that reach; only centres with no 6-neighbour of
-// D + 1 (whose ball is not inside a neighbour's) are seeded.
-std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance);
+// D + 1 (whose ball is not inside a neighbour's) are seeded. The reach is kept in bytes when
+// every radius fits in one (half the memory traffic), else, or with wide_reach, in 16 bits.
+std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance,
+                                  bool wide_reach = false);
 
 // Maps per voxel and their face extensions.
 struct DistanceMaps {

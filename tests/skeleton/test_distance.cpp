@@ -62,7 +62,9 @@ TEST(Distance, OpeningMatchesTheDefinition) {
         const Volume v = seed % 2 ? testing::random_voxels({12, 11, 10}, seed, 0.9f)
                                   : testing::random_blobs(13, seed, 6);
         const std::vector<uint16_t> d = distance_map(v.grid.dims, v.void_mask, pool);
-        EXPECT_EQ(opening_map(v.grid.dims, d), naive_opening(v, d)) << v.name;
+        const std::vector<uint16_t> expected = naive_opening(v, d);
+        EXPECT_EQ(opening_map(v.grid.dims, d), expected) << v.name;
+        EXPECT_EQ(opening_map(v.grid.dims, d, true), expected) << v.name << ", 16-bit reach";
     }
     // A big open room, where balls of many radii overlap.
     const Volume room = testing::room_with_boxes(16);
