@@ -81,7 +81,7 @@ public:
     }
     bool present(uint32_t i) const { return load(i) & cell::present; }
     uint8_t load(uint32_t i) const { return atomic(i).load(std::memory_order_relaxed); }
-    int dimension(uint32_t i) const { return cell::dimension_of_type(cell::type(m_state[i])); }
+    int dimension(uint32_t i) const { return cell::dimension_of_type(cell::type(load(i))); }
     const CellNeighbours& neighbours(uint8_t state) const { return m_tables[cell::type(state)]; }
 
     // Number of present proper cofaces of cell i; *unique gets the table slot of the last one.

@@ -1,8 +1,17 @@
 #include "skeleton/parallel.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace vkskel::skeleton {
+
+namespace {
+
+// How long a wait spins (yielding, so that it also makes way for the thread it waits for when
+// the machine has more threads than cores) before it sleeps.
+constexpr auto k_spin = std::chrono::microseconds(50);
+
+}  // namespace
 
 WorkerPool::WorkerPool(int threads) {
     // Default to the hardware, never more than a sane number of threads.
@@ -21,22 +30,37 @@ WorkerPool::~WorkerPool() {
     for (std::thread& worker : m_workers) worker.join();
 }
 
+template <class Done>
+void WorkerPool::wait_for(Done&& done, std::condition_variable& cv, int& sleepers) {
+    const auto until = std::chrono::steady_clock::now() + k_spin;
+    for (int spin = 1; !done(); ++spin) {
+        std::this_thread::yield();
+        if (spin % 16 == 0 && std::chrono::steady_clock::now() > until) {
+            // The flag that done() reads is changed before the other side takes the mutex
+            // to see whether anyone sleeps, so the predicate, read under it, cannot miss it.
+            std::unique_lock lock(m_mutex);
+            ++sleepers;
+            cv.wait(lock, done);
+            --sleepers;
+            return;
+        }
+    }
+}
+
 void WorkerPool::worker_loop(int thread) {
     unsigned long seen = 0;
     for (;;) {
         // Wait for a new generation of work (or the stop flag).
-        const std::function<void(int)>* job = nullptr;
-        {
-            std::unique_lock lock(m_mutex);
-            m_start.wait(lock, [&] { return m_stop || m_generation != seen; });
-            if (m_stop) return;
-            seen = m_generation;
-            job = m_job;
+        wait_for([&] { return m_stop.load() || m_generation.load() != seen; }, m_start,
+                 m_sleeping_workers);
+        if (m_stop.load()) return;
+        seen = m_generation.load();
+        (*m_job)(thread);
+        // Report completion; the last one wakes the caller if it sleeps.
+        if (m_pending.fetch_sub(1) == 1) {
+            std::lock_guard lock(m_mutex);
+            if (m_sleeping_caller) m_done.notify_one();
         }
-        (*job)(thread);
-        // Report completion; the last one wakes the caller.
-        std::lock_guard lock(m_mutex);
-        if (--m_pending == 0) m_done.notify_one();
     }
 }
 
@@ -46,16 +70,15 @@ void WorkerPool::run_all(const std::function<void(int)>& fn) {
         return;
     }
     // Publish the job, run our share, then wait for the workers' shares.
+    m_job = &fn;
+    m_pending = static_cast<int>(m_workers.size());
     {
         std::lock_guard lock(m_mutex);
-        m_job = &fn;
-        m_pending = static_cast<int>(m_workers.size());
         ++m_generation;
+        if (m_sleeping_workers) m_start.notify_all();
     }
-    m_start.notify_all();
     fn(0);
-    std::unique_lock lock(m_mutex);
-    m_done.wait(lock, [&] { return m_pending == 0; });
+    wait_for([&] { return m_pending.load() == 0; }, m_done, m_sleeping_caller);
     m_job = nullptr;
 }
 

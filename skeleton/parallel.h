@@ -1,6 +1,9 @@
 #pragma once
 // A small pool of worker threads for the data-parallel stages: the caller takes part, work is
-// split into one contiguous chunk per thread, and small jobs run on the caller alone.
+// split into one contiguous chunk per thread, and small jobs run on the caller alone. Waits spin
+// for a few microseconds before they sleep: the collapse hands out thousands of short jobs, and
+// waking a sleeping thread costs more than most of them.
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
@@ -30,15 +33,21 @@ public:
 
 private:
     void worker_loop(int thread);
+    // Waits until done() holds: spins a few microseconds, then sleeps on cv (`sleepers` counts
+    // the threads asleep there, so that the other side knows to notify).
+    template <class Done>
+    void wait_for(Done&& done, std::condition_variable& cv, int& sleepers);
 
     std::vector<std::thread> m_workers;
     std::mutex m_mutex;
     std::condition_variable m_start;
     std::condition_variable m_done;
     const std::function<void(int)>* m_job = nullptr;
-    unsigned long m_generation = 0;
-    int m_pending = 0;
-    bool m_stop = false;
+    std::atomic<unsigned long> m_generation{0};
+    std::atomic<int> m_pending{0};
+    std::atomic<bool> m_stop{false};
+    int m_sleeping_workers = 0;  // guarded by m_mutex
+    int m_sleeping_caller = 0;   // guarded by m_mutex
 };
 
 }  // namespace vkskel::skeleton
