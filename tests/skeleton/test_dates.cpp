@@ -5,6 +5,7 @@
 #include "reference.h"
 #include "skeleton/collapse.h"
 #include "skeleton/dates.h"
+#include "skeleton/distance.h"
 #include "volumes.h"
 
 namespace vkskel::skeleton {
@@ -128,6 +129,35 @@ TEST(Dates, BirthNeverAfterDeath) {
         ASSERT_LE(dates.birth(x0, i), dates.death(i));
         if (dates.death(i) == k_never) continue;
         ASSERT_EQ(dates.lifespan(x0, i), dates.death(i) - dates.birth(x0, i));
+    }
+}
+
+// Every cube of X with a free square at the start of an iteration goes in that iteration, and no
+// other cube can (nothing contains a cube, so a cube is in L only when it is in Border): so a
+// cube dies at its voxel's distance D to the outside of the void. No face dies before the last
+// cube that contains it (it can go only with that cube, or once it is a facet): Death >= D̃.
+TEST(Dates, CubesDieAtTheirDistanceAndNoFaceBeforeItsCubes) {
+    WorkerPool pool(2);
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+        const Volume v = seed % 2 ? testing::random_blobs(20, seed, 8)
+                                  : testing::random_voxels({14, 12, 13}, seed, 0.8f);
+        DistanceMaps maps;
+        maps.dims = v.grid.dims;
+        maps.d = distance_map(v.grid.dims, v.void_mask, pool);
+        CellGrid grid = complex_of(v, pool);
+        const DeathMap dates = compute_dates(grid, pool);
+        const glm::ivec3 k = grid.khalimsky_dims();
+        for (int c = 0; c < k.z; ++c)
+            for (int b = 0; b < k.y; ++b)
+                for (int a = 0; a < k.x; ++a) {
+                    const uint32_t i = grid.index({a, b, c});
+                    if (!dates.in_x(i)) continue;
+                    const uint16_t d_face = maps.d_face({a, b, c});
+                    if (a & b & c & 1)
+                        ASSERT_EQ(dates.death(i), d_face) << v.name << " cube " << a << b << c;
+                    else
+                        ASSERT_GE(dates.death(i), d_face) << v.name << " face " << a << b << c;
+                }
     }
 }
 
