@@ -1,8 +1,8 @@
 #pragma once
 // A small pool of worker threads for the data-parallel stages: the caller takes part, work is
-// split into one contiguous chunk per thread, and small jobs run on the caller alone. Waits spin
-// for a few microseconds before they sleep: the collapse hands out thousands of short jobs, and
-// waking a sleeping thread costs more than most of them.
+// split into one contiguous chunk per thread, and small jobs run on the caller alone. Waits
+// yield-spin for up to 50 µs before they sleep: the collapse hands out thousands of short jobs,
+// and waking a sleeping thread costs more than most of them.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -33,7 +33,7 @@ public:
 
 private:
     void worker_loop(int thread);
-    // Waits until done() holds: spins a few microseconds, then sleeps on cv (`sleepers` counts
+    // Waits until done() holds: spins up to 50 µs, then sleeps on cv (`sleepers` counts
     // the threads asleep there, so that the other side knows to notify).
     template <class Done>
     void wait_for(Done&& done, std::condition_variable& cv, int& sleepers);
