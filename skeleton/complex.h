@@ -116,6 +116,23 @@ public:
         });
     }
 
+    // The same for the cells of one dimension only (the others are not visited): in a row of
+    // fixed y and z, they are every other cell, from an odd or an even x.
+    template <class Fn>
+    void for_each_cell_of_dimension(WorkerPool& pool, int dimension, Fn&& fn) const {
+        const glm::ivec3 k = khalimsky_dims();
+        pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int thread, size_t begin, size_t end) {
+            for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
+                for (int b = 0; b < k.y; ++b) {
+                    const int first = dimension - (b & 1) - (c & 1);  // x odd (1) or even (0)
+                    if (first != 0 && first != 1) continue;
+                    uint32_t i = index({first, b, c});
+                    for (int a = first; a < k.x; a += 2, i += 2) fn(thread, i, glm::ivec3(a, b, c));
+                }
+            }
+        });
+    }
+
 private:
     void build_tables();
 

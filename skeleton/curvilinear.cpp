@@ -118,9 +118,8 @@ bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps&
 std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
                                  const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool) {
     std::vector<std::vector<uint32_t>> kept(static_cast<size_t>(pool.size()));
-    grid.for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3 k) {
-        if (!dates.in_x(i) || cell::dimension_of_type(cell::type(grid.state(i))) != 1) return;
-        if (keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
+    grid.for_each_cell_of_dimension(pool, 1, [&](int thread, uint32_t i, glm::ivec3 k) {
+        if (dates.in_x(i) && keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
     });
     // Threads own increasing z ranges: the concatenation is sorted.
     std::vector<uint32_t> edges;

@@ -64,6 +64,24 @@ TEST(Complex, NeighbourTablesMatchTheDefinitions) {
     EXPECT_EQ(vertex.star_count, 26);
 }
 
+TEST(Complex, CellsOfOneDimensionAreVisitedOnceEach) {
+    WorkerPool pool(2);
+    const CellGrid grid(glm::ivec3(5, 3, 4));
+    for (int dimension = 0; dimension <= 3; ++dimension) {
+        std::vector<int> visits(grid.cell_count(), 0);
+        grid.for_each_cell_of_dimension(pool, dimension, [&](int, uint32_t i, glm::ivec3 k) {
+            EXPECT_EQ(grid.index(k), i);
+            ++visits[i];
+        });
+        grid.for_each_cell(pool, [&](int, uint32_t i, glm::ivec3) {
+            EXPECT_EQ(visits[i], grid.dimension(i) == dimension ? 1 : 0)
+                << "dimension " << dimension;
+            visits[i] = 0;
+        });
+        for (int v : visits) ASSERT_EQ(v, 0);  // nothing outside the grid
+    }
+}
+
 TEST(Betti, OfTheSyntheticVolumes) {
     WorkerPool pool(2);
     for (const Volume& v :
