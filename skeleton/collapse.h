@@ -110,29 +110,15 @@ private:
             });
             return;
         }
-        const glm::ivec3 k = m_grid.khalimsky_dims();
-        m_pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int thread, size_t begin, size_t end) {
-            for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
-                for (int b = 0; b < k.y; ++b) {
-                    // Squares of this row: even a when b and c are odd, else odd a (none
-                    // when both are even); their cofaces lie along the one even axis.
-                    if (!(b & 1) && !(c & 1)) continue;
-                    const int first = (b & 1) && (c & 1) ? 0 : 1;
-                    const int64_t o = first == 0 ? m_grid.stride(0)
-                                                 : (b & 1 ? m_grid.stride(2) : m_grid.stride(1));
-                    const uint8_t* state = m_grid.data();
-                    for (uint32_t i = m_grid.index({first, b, c}),
-                                  last = m_grid.index({k.x - 1, b, c});
-                         i <= last; i += 2) {
-                        const uint8_t s = state[i];
-                        if (!(s & cell::present)) continue;
-                        const bool lo = state[i - o] & cell::present,
-                                   hi = state[i + o] & cell::present;
-                        if (lo == hi || !removable(i, s)) continue;
-                        m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
-                    }
-                }
-            }
+        const uint8_t* state = m_grid.data();
+        m_grid.for_each_cell_of_dimension(m_pool, 2, [&](int thread, uint32_t i, glm::ivec3 k) {
+            const uint8_t s = state[i];
+            if (!(s & cell::present)) return;
+            // A square's two cofaces lie along its one even axis.
+            const int64_t o = m_grid.stride(!(k.x & 1) ? 0 : !(k.y & 1) ? 1 : 2);
+            const bool lo = state[i - o] & cell::present, hi = state[i + o] & cell::present;
+            if (lo != hi && removable(i, s))
+                m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
         });
     }
 

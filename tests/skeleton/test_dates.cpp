@@ -153,7 +153,7 @@ TEST(Dates, CubesDieAtTheirDistanceAndNoFaceBeforeItsCubes) {
                     const uint32_t i = grid.index({a, b, c});
                     if (!dates.in_x(i)) continue;
                     const uint16_t d_face = maps.d_face({a, b, c});
-                    if (a & b & c & 1)
+                    if (grid.dimension(i) == 3)
                         ASSERT_EQ(dates.death(i), d_face) << v.name << " cube " << a << b << c;
                     else
                         ASSERT_GE(dates.death(i), d_face) << v.name << " face " << a << b << c;
