@@ -2,8 +2,11 @@
 // ParDirCollapse(X, W, ℓ) (Alg. 1): iterations ("layers") of directional parallel collapse.
 // Each iteration fixes L = closure of Border(X) once, then for each (axis, orientation,
 // dimension) step removes, all at once, the free pairs (f, g) of the current X with that
-// direction, orientation and dim f, f in L and g not protected. Linear time: a candidate list
-// holds the faces whose coface count may have dropped to one; nothing is rescanned.
+// direction, orientation and dim f, f in L and g not protected. Border(X) is the f of every
+// free pair, whether its g is in W or not (the paper's border faces contain a free face), so
+// the free pairs of W stay on the candidate list while they are free. Linear time: a
+// candidate list holds the faces whose coface count may have dropped to one; nothing is
+// rescanned.
 //
 // A Policy plugs in what the runs differ by:
 //   bool may_not_remove(uint32_t g) const           beyond the cell's protect bit (W)
@@ -93,19 +96,20 @@ public:
 private:
     static constexpr uint32_t k_invalid = 0xFFFFFFFFu;
 
+    // Whether g, present, is outside W: the protect bits and the policy's.
     bool removable(uint32_t g, uint8_t s) const {
-        return (s & cell::present) && !(s & cell::protect) && !m_policy.may_not_remove(g);
+        return !(s & cell::protect) && !m_policy.may_not_remove(g);
     }
 
-    // The free pairs of X start on the candidate list. In Φ(V)⁻ (pure: every cell is a face
-    // of a cube) only squares can be free at first: an edge has two squares of any cube
-    // around it, a vertex three edges; so only squares, two coface reads each, are looked at.
+    // The free pairs of X (of W too) start on the candidate list. In Φ(V)⁻ (pure: every cell
+    // is a face of a cube) only squares can be free at first: an edge has two squares of any
+    // cube around it, a vertex three edges; so only squares, two coface reads each, are
+    // looked at.
     void seed_candidates() {
         if (!m_pure) {
             m_grid.for_each_cell(m_pool, [&](int thread, uint32_t i, glm::ivec3) {
-                const uint8_t s = m_grid.state(i);
                 int slot;
-                if (removable(i, s) && m_grid.present_cofaces(i, &slot) == 1)
+                if ((m_grid.state(i) & cell::present) && m_grid.present_cofaces(i, &slot) == 1)
                     push_next(thread, i, slot);
             });
             return;
@@ -117,8 +121,7 @@ private:
             // A square's two cofaces lie along its one even axis.
             const int64_t o = m_grid.stride(!(k.x & 1) ? 0 : !(k.y & 1) ? 1 : 2);
             const bool lo = state[i - o] & cell::present, hi = state[i + o] & cell::present;
-            if (lo != hi && removable(i, s))
-                m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
+            if (lo != hi) m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
         });
     }
 
@@ -135,23 +138,34 @@ private:
         return step_index(axis, delta > 0 ? 1 : 0, m_grid.dimension(p.f));
     }
 
-    // The iteration's free pairs: a candidate pair is still free when its f is present (cofaces
-    // only ever go); into the buckets of their steps, their f into Border.
+    // The iteration's free pairs: a candidate pair is still free when both its cells are
+    // present (cofaces only ever go); their f into Border, those with g outside W into the
+    // buckets of their steps, those of W back on the list for the next iteration. Returns the
+    // number of pairs outside W.
     size_t scan_candidates() {
         flatten(m_next, m_work_pairs);
+        std::array<size_t, 64> removable_pairs{};
         m_pool.for_chunks(
             m_work_pairs.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
                 for (size_t n = begin; n < end; ++n) {
                     const FreePair p = m_work_pairs[n];
                     const uint8_t s = m_grid.load(p.g);
-                    m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
-                    if (!removable(p.g, s) || !(m_grid.load(p.f) & cell::present)) continue;
-                    m_buckets[step_of_pair(p)][thread].push_back(p);
+                    if (!(s & cell::present) || !(m_grid.load(p.f) & cell::present)) {
+                        m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
+                        continue;
+                    }
                     m_border[thread].push_back(p.f);
+                    if (!removable(p.g, s)) {
+                        m_next[thread].push_back(p);  // still queued
+                        continue;
+                    }
+                    m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
+                    m_buckets[step_of_pair(p)][thread].push_back(p);
+                    ++removable_pairs[thread];
                 }
             });
         size_t pairs = 0;
-        for (const auto& list : m_border) pairs += list.size();
+        for (size_t count : removable_pairs) pairs += count;
         return pairs;
     }
 
@@ -262,7 +276,7 @@ private:
         for (int n = 0; n < faces; ++n) {
             const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
             const uint8_t s = m_grid.load(h);
-            if (!(s & cell::present) || (s & cell::protect)) continue;
+            if (!(s & cell::present)) continue;
             const CellNeighbours& h_table = m_grid.neighbours(s);
             // Count the present cofaces without branches (the loop is unrolled: a constant
             // count of loads beats early exits that the branch predictor cannot guess).
@@ -274,12 +288,13 @@ private:
                 count += present, slot = present ? c : slot;
             }
             if (count == 0) m_policy.became_facet(h, k, thread);
-            if (count != 1 || m_policy.may_not_remove(h) || !try_queue(h, concurrent)) continue;
+            if (count != 1 || !try_queue(h, concurrent)) continue;
             // Freed within the iteration: it may still go now, in a later step, if f is in L.
             const int h_step = step_of(h_table, slot);
             const FreePair pair{h, static_cast<uint32_t>(h + h_table.cofaces[slot])};
             m_next[thread].push_back(pair);
-            if (h_step > step && in_l(pair.f)) m_buckets[h_step][thread].push_back(pair);
+            if (h_step > step && removable(h, s) && in_l(pair.f))
+                m_buckets[h_step][thread].push_back(pair);
         }
     }
 

@@ -127,41 +127,20 @@ std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
     return edges;
 }
 
-uint32_t first_w_free_iteration(const CellGrid& grid, const DeathMap& dates,
-                                const std::vector<uint32_t>& edges) {
-    // For one cell: the iteration its coface count drops to one (0 if it starts there).
-    auto freed_at = [&](uint32_t cell_index) -> uint32_t {
-        const CellNeighbours& table = grid.neighbours(grid.state(cell_index));
-        uint32_t latest = 0, second = 0;
-        int in_x = 0;
-        for (int n = 0; n < table.coface_count; ++n) {
-            const uint32_t c = static_cast<uint32_t>(cell_index + table.cofaces[n]);
-            if (!dates.in_x(c)) continue;
-            ++in_x;
-            const uint32_t d = dates.death(c) == k_never ? k_unbounded_layers : dates.death(c);
-            if (d > latest)
-                second = latest, latest = d;
-            else if (d > second)
-                second = d;
-        }
-        return in_x < 2 ? 0 : second;
-    };
+uint32_t first_w_removal(const DeathMap& dates, const std::vector<uint32_t>& edges) {
     uint32_t first = k_unbounded_layers;
     for (uint32_t edge : edges) {
-        first = std::min(first, freed_at(edge));
-        const CellNeighbours& table = grid.neighbours(grid.state(edge));
-        for (int n = 0; n < table.face_count; ++n)
-            first = std::min(first, freed_at(static_cast<uint32_t>(edge + table.faces[n])));
+        const uint16_t d = dates.death(edge);
+        if (d != k_never) first = std::min<uint32_t>(first, d);
     }
-    // Freed during iteration t: the runs agree through iteration t - 1; t = 0 means iteration 1.
-    return std::max<uint32_t>(first, 1);
+    return first;
 }
 
 CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
                               const std::vector<uint32_t>& edges, WorkerPool& pool, bool shortcut) {
     // X as the unconstrained run left it after `skip` iterations (skip = ∞: as it ended, and
     // there is nothing left to do but to protect W).
-    const uint32_t first = shortcut ? first_w_free_iteration(grid, dates, edges) : 1;
+    const uint32_t first = shortcut ? first_w_removal(dates, edges) : 1;
     const uint32_t skip = first == k_unbounded_layers ? k_unbounded_layers : first - 1;
     if (skip != k_unbounded_layers) {
         uint8_t* state = grid.data();

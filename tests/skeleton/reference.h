@@ -80,14 +80,15 @@ inline uint32_t reference_collapse(RefComplex& x, uint32_t layers) {
     const size_t n = x.present.size();
     uint32_t done = 0;
     for (uint32_t k = 1; k <= layers; ++k) {
-        // Free pairs with g not in W at the start; L = closure of their f.
+        // Border(X) at the start: the f of every free pair, W or not (the paper's border faces
+        // contain a free face); L = its closure. The loop goes on while some g is not in W.
         std::vector<uint8_t> in_l(n, 0);
         bool any = false;
         for (size_t i = 0; i < n; ++i) {
-            if (!x.present[i] || x.protect[i]) continue;
+            if (!x.present[i]) continue;
             const auto co = x.cofaces(x.coords(i));
             if (co.size() != 1) continue;
-            any = true;
+            any = any || !x.protect[i];
             for (const glm::ivec3& c : x.closure(co[0])) in_l[x.index(c)] = 1;
         }
         if (!any) break;

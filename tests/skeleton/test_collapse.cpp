@@ -23,11 +23,11 @@ public:
     explicit CheckingPolicy(const CellGrid& grid) : m_grid(grid) {}
     bool may_not_remove(uint32_t) const { return false; }
     void begin_iteration(CellGrid& grid, uint32_t) {
-        // L by a full scan: closure of every f of a free pair (g not protected).
+        // L by a full scan: closure of every f of a free pair (g protected or not).
         const testing::RefComplex ref = testing::to_reference(grid);
         m_in_l.assign(ref.present.size(), 0);
         for (size_t i = 0; i < ref.present.size(); ++i) {
-            if (!ref.present[i] || ref.protect[i]) continue;
+            if (!ref.present[i]) continue;
             const auto co = ref.cofaces(ref.coords(i));
             if (co.size() == 1) {
                 for (const glm::ivec3& c : ref.closure(co[0])) m_in_l[ref.index(c)] = 1;

@@ -49,11 +49,11 @@ TEST(Curvilinear, TheShortcutSkipsIterationsOnATube) {
     Prepared p = prepare(testing::tube(40, 3.5f), pool);
     const std::vector<uint32_t> edges = loc1_edges(p.grid, p.dates, p.maps, Loc1Rule::birth, pool);
     ASSERT_FALSE(edges.empty());
-    const uint32_t first = first_w_free_iteration(p.grid, p.dates, edges);
+    const uint32_t first = first_w_removal(p.dates, edges);
     EXPECT_GT(first, 1u);
     EXPECT_LT(first, p.dates.iterations);
     // No LOC₁ edge: the constrained run is the unconstrained one.
-    EXPECT_EQ(first_w_free_iteration(p.grid, p.dates, {}), k_unbounded_layers);
+    EXPECT_EQ(first_w_removal(p.dates, {}), k_unbounded_layers);
 }
 
 void expect_rule(const Volume& v, size_t& immortal, size_t& on_threshold) {
