@@ -34,19 +34,15 @@ float draw(const Counters& c) {
     return rng_float(c.seed, c.pixel, c.sample_index, c.bounce, c.dimension);
 }
 
-// Sweeps one counter (k -> counters) and feeds the draws to the chi-square test on [0, 1)^2:
-// the pair (draw(k), draw(next(k))) must be uniform, i.e. each uniform and independent.
-Chi2Result chi2_pairs(const std::function<Counters(uint)>& at,
-                      const std::function<Counters(uint)>& partner, int cells) {
+// The chi-square test of `draws` (k -> a point of [0, 1)^2) against the uniform density on
+// an nx by ny grid.
+Chi2Result chi2_uniform_grid(const std::function<glm::dvec2(uint)>& draws, int nx, int ny) {
     Grid2D grid;
-    grid.nx = grid.ny = cells;
+    grid.nx = nx;
+    grid.ny = ny;
     uint k = 0u;
-    auto sampler = [&](UniformSource&) -> std::optional<glm::dvec2> {
-        glm::dvec2 p(draw(at(k)), draw(partner(k)));
-        ++k;
-        return p;
-    };
-    double cell = 1.0 / (cells * cells);
+    auto sampler = [&](UniformSource&) -> std::optional<glm::dvec2> { return draws(k++); };
+    const double cell = 1.0 / (double(nx) * ny);
     Chi2Options options;
     options.samples = kSamples;
     options.test_count = kChi2Tests;
@@ -57,23 +53,17 @@ Chi2Result chi2_pairs(const std::function<Counters(uint)>& at,
     return r;
 }
 
+// Sweeps one counter (k -> counters): the pair (draw(at(k)), draw(partner(k))) must be
+// uniform on [0, 1)^2, i.e. each uniform and the two independent.
+Chi2Result chi2_pairs(const std::function<Counters(uint)>& at,
+                      const std::function<Counters(uint)>& partner, int cells) {
+    return chi2_uniform_grid([&](uint k) { return glm::dvec2(draw(at(k)), draw(partner(k))); },
+                             cells, cells);
+}
+
 // The 1D test: 1000 bins along x, one along y.
 Chi2Result chi2_uniform(const std::function<Counters(uint)>& at) {
-    Grid2D grid;
-    grid.nx = 1000;
-    grid.ny = 1;
-    uint k = 0u;
-    auto sampler = [&](UniformSource&) -> std::optional<glm::dvec2> {
-        return glm::dvec2(draw(at(k++)), 0.5);
-    };
-    Chi2Options options;
-    options.samples = kSamples;
-    options.test_count = kChi2Tests;
-    Chi2Result r = vkskel::stats::chi2_test_cells(
-        sampler, [](int, int) { return 1e-3; }, grid, options);
-    vkskel::stats::print_if_verbose(
-        r, ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    return r;
+    return chi2_uniform_grid([&](uint k) { return glm::dvec2(draw(at(k)), 0.5); }, 1000, 1);
 }
 
 TEST(Rng, FloatsLieInTheHalfOpenUnitInterval) {
@@ -134,137 +124,60 @@ TEST(Rng, Avalanche) {
 }
 
 TEST(Rng, UniformAlongPixels) {
-    Chi2Result r = chi2_uniform([](uint k) {
-        Counters c;
-        c.pixel = k;
-        return c;
-    });
+    Chi2Result r = chi2_uniform([](uint k) { return Counters{.pixel = k}; });
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 TEST(Rng, UniformAlongDimensions) {
-    Chi2Result r = chi2_uniform([](uint k) {
-        Counters c;
-        c.dimension = k;
-        return c;
-    });
+    Chi2Result r = chi2_uniform([](uint k) { return Counters{.dimension = k}; });
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 TEST(Rng, UniformAlongSeeds) {
-    Chi2Result r = chi2_uniform([](uint k) {
-        Counters c;
-        c.seed = k;
-        return c;
-    });
+    Chi2Result r = chi2_uniform([](uint k) { return Counters{.seed = k}; });
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Consecutive dimensions of one vertex are independent (what a 2D warp consumes).
 TEST(Rng, IndependentAcrossDimensions) {
-    Chi2Result r = chi2_pairs(
-        [](uint k) {
-            Counters c;
-            c.pixel = k;
-            return c;
-        },
-        [](uint k) {
-            Counters c;
-            c.pixel = k;
-            c.dimension = 4u;
-            return c;
-        },
-        32);
+    Chi2Result r = chi2_pairs([](uint k) { return Counters{.pixel = k}; },
+                              [](uint k) { return Counters{.pixel = k, .dimension = 4u}; }, 32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // The same dimension at consecutive bounces.
 TEST(Rng, IndependentAcrossBounces) {
-    Chi2Result r = chi2_pairs(
-        [](uint k) {
-            Counters c;
-            c.pixel = k;
-            return c;
-        },
-        [](uint k) {
-            Counters c;
-            c.pixel = k;
-            c.bounce = 3u;
-            return c;
-        },
-        32);
+    Chi2Result r = chi2_pairs([](uint k) { return Counters{.pixel = k}; },
+                              [](uint k) { return Counters{.pixel = k, .bounce = 3u}; }, 32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Neighbouring pixels.
 TEST(Rng, IndependentAcrossPixels) {
-    Chi2Result r = chi2_pairs(
-        [](uint k) {
-            Counters c;
-            c.pixel = 2u * k;
-            return c;
-        },
-        [](uint k) {
-            Counters c;
-            c.pixel = 2u * k + 1u;
-            return c;
-        },
-        32);
+    Chi2Result r = chi2_pairs([](uint k) { return Counters{.pixel = 2u * k}; },
+                              [](uint k) { return Counters{.pixel = 2u * k + 1u}; }, 32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Consecutive samples of one pixel.
 TEST(Rng, IndependentAcrossSamples) {
-    Chi2Result r = chi2_pairs(
-        [](uint k) {
-            Counters c;
-            c.pixel = k;
-            return c;
-        },
-        [](uint k) {
-            Counters c;
-            c.pixel = k;
-            c.sample_index = 6u;
-            return c;
-        },
-        32);
+    Chi2Result r = chi2_pairs([](uint k) { return Counters{.pixel = k}; },
+                              [](uint k) { return Counters{.pixel = k, .sample_index = 6u}; }, 32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Seeds next to each other give unrelated images.
 TEST(Rng, IndependentAcrossSeeds) {
-    Chi2Result r = chi2_pairs(
-        [](uint k) {
-            Counters c;
-            c.dimension = k;
-            return c;
-        },
-        [](uint k) {
-            Counters c;
-            c.dimension = k;
-            c.seed = 8u;
-            return c;
-        },
-        32);
+    Chi2Result r = chi2_pairs([](uint k) { return Counters{.dimension = k}; },
+                              [](uint k) { return Counters{.seed = 8u, .dimension = k}; }, 32);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
 // Fine 2D structure: a 2D warp's two numbers on a 200 x 200 grid.
 TEST(Rng, Uniform2DFineGrid) {
-    Chi2Result r = chi2_pairs(
-        [](uint k) {
-            Counters c;
-            c.sample_index = k;
-            c.dimension = 0u;
-            return c;
-        },
-        [](uint k) {
-            Counters c;
-            c.sample_index = k;
-            c.dimension = 1u;
-            return c;
-        },
-        200);
+    Chi2Result r =
+        chi2_pairs([](uint k) { return Counters{.sample_index = k, .dimension = 0u}; },
+                   [](uint k) { return Counters{.sample_index = k, .dimension = 1u}; }, 200);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
