@@ -2,27 +2,61 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 
 namespace vkskel::skeleton {
 
-CellGrid::CellGrid(glm::ivec3 voxel_dims) : m_voxel_dims(voxel_dims) {
-    const glm::ivec3 p = padded_dims();
+CellGrid::CellGrid(glm::ivec3 voxel_dims)
+    : CellGrid(voxel_dims, nullptr, *std::make_unique<WorkerPool>(1)) {}
+
+CellGrid::CellGrid(glm::ivec3 voxel_dims, const uint8_t* void_mask, WorkerPool& pool)
+    : m_voxel_dims(voxel_dims) {
+    const glm::ivec3 p = padded_dims(), k = khalimsky_dims();
     m_stride = {1, p.x, static_cast<int64_t>(p.x) * p.y};
     m_cells = static_cast<size_t>(m_stride[2]) * static_cast<size_t>(p.z);
     m_state.reset(new uint8_t[m_cells]);
-    // Absent cells carrying their type bits (padding cells stay 0).
-    std::memset(m_state.get(), 0, m_cells);
-    const glm::ivec3 k = khalimsky_dims();
-    for (int c = 0; c < k.z; ++c) {
-        for (int b = 0; b < k.y; ++b) {
-            uint8_t* row = m_state.get() + index({0, b, c});
-            const uint8_t yz =
-                static_cast<uint8_t>(((b & 1) << 1 | (c & 1) << 2) << cell::type_shift);
-            for (int a = 0; a < k.x; ++a)
-                row[a] = yz | static_cast<uint8_t>((a & 1) << cell::type_shift);
+    build_tables();
+    // The padding planes, rows and cells are 0: absent, with no type bits.
+    const size_t plane = static_cast<size_t>(m_stride[2]);
+    std::memset(m_state.get(), 0, plane);
+    std::memset(m_state.get() + (m_cells - plane), 0, plane);
+    pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int, size_t begin, size_t end) {
+        std::vector<uint8_t> row_or(static_cast<size_t>(voxel_dims.x));
+        for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
+            std::memset(m_state.get() + plane * static_cast<size_t>(c + 1), 0, plane);
+            for (int b = 0; b < k.y; ++b) fill_row(b, c, void_mask, row_or);
+        }
+    });
+}
+
+void CellGrid::fill_row(int b, int c, const uint8_t* void_mask, std::vector<uint8_t>& row_or) {
+    const glm::ivec3 n = m_voxel_dims;
+    // The void voxels touching row (b, c): the OR of the up to four voxel rows around it.
+    std::fill(row_or.begin(), row_or.end(), uint8_t{0});
+    for (int z = (c - 1) >> 1; void_mask && z <= c >> 1; ++z) {
+        if (z < 0 || z >= n.z) continue;
+        for (int y = (b - 1) >> 1; y <= b >> 1; ++y) {
+            if (y < 0 || y >= n.y) continue;
+            const uint8_t* voxels =
+                void_mask +
+                (static_cast<size_t>(y) + static_cast<size_t>(n.y) * static_cast<size_t>(z)) *
+                    static_cast<size_t>(n.x);
+            for (int x = 0; x < n.x; ++x) row_or[x] |= voxels[x];
         }
     }
-    build_tables();
+    // Each cell: its type bits, and present when a void voxel touches it: cell 2x + 1 lies in
+    // voxel x, cell 2x between voxels x - 1 and x.
+    uint8_t* row = m_state.get() + index({0, b, c});
+    const uint8_t even = static_cast<uint8_t>(((b & 1) << 1 | (c & 1) << 2) << cell::type_shift);
+    const uint8_t odd = static_cast<uint8_t>(even | 1 << cell::type_shift);
+    uint8_t before = 0;  // row_or[x - 1]
+    for (int x = 0; x < n.x; ++x) {
+        const uint8_t here = row_or[x] ? cell::present : 0;
+        row[2 * x] = static_cast<uint8_t>(even | before | here);
+        row[2 * x + 1] = static_cast<uint8_t>(odd | here);
+        before = here;
+    }
+    row[2 * n.x] = static_cast<uint8_t>(even | before);
 }
 
 void CellGrid::build_tables() {
@@ -61,36 +95,7 @@ void CellGrid::build_tables() {
 
 CellGrid CellGrid::from_void(glm::ivec3 voxel_dims, const std::vector<uint8_t>& void_mask,
                              WorkerPool& pool) {
-    CellGrid grid(voxel_dims);
-    const glm::ivec3 n = voxel_dims, k = grid.khalimsky_dims();
-    // A cell is present when one of the voxels around it is void: per (b, c) row, OR the up to
-    // four voxel rows that touch it, then spread along x.
-    pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int, size_t begin, size_t end) {
-        std::vector<uint8_t> row_or(static_cast<size_t>(n.x));
-        for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
-            for (int b = 0; b < k.y; ++b) {
-                std::fill(row_or.begin(), row_or.end(), uint8_t{0});
-                for (int z = (c - 1) >> 1; z <= c >> 1; ++z) {
-                    if (z < 0 || z >= n.z) continue;
-                    for (int y = (b - 1) >> 1; y <= b >> 1; ++y) {
-                        if (y < 0 || y >= n.y) continue;
-                        const uint8_t* voxels =
-                            void_mask.data() + (static_cast<size_t>(y) +
-                                                static_cast<size_t>(n.y) * static_cast<size_t>(z)) *
-                                                   static_cast<size_t>(n.x);
-                        for (int x = 0; x < n.x; ++x) row_or[x] |= voxels[x];
-                    }
-                }
-                uint8_t* row = grid.m_state.get() + grid.index({0, b, c});
-                for (int a = 0; a < k.x; ++a) {
-                    const int lo = (a - 1) >> 1, hi = a >> 1;  // voxels touching x coordinate a
-                    const bool any = (lo >= 0 && row_or[lo]) || (hi < n.x && row_or[hi]);
-                    if (any) row[a] |= cell::present;
-                }
-            }
-        }
-    });
-    return grid;
+    return CellGrid(voxel_dims, void_mask.data(), pool);
 }
 
 CellGrid CellGrid::clone() const {

@@ -134,6 +134,11 @@ public:
     }
 
 private:
+    // Every cell written: type bits, and present where a voxel of void_mask (null: none) is
+    // void and touches it; the padding is 0.
+    CellGrid(glm::ivec3 voxel_dims, const uint8_t* void_mask, WorkerPool& pool);
+    // Row (b, c) of the unpadded grid; row_or: scratch of voxel_dims.x bytes.
+    void fill_row(int b, int c, const uint8_t* void_mask, std::vector<uint8_t>& row_or);
     void build_tables();
 
     glm::ivec3 m_voxel_dims{0};
