@@ -217,24 +217,26 @@ private:
         const bool concurrent = m_work_pairs.size() >= m_parallel_min && m_pool.size() > 1;
         const int f_dimension = 3 - step % 3;
         const size_t min_parallel = concurrent ? 0 : m_work_pairs.size() + 1;
-        // Phase 1: a pair whose f is still present is still free (cofaces only go away).
+        // Phase 1: a pair whose f is still present is still free (cofaces only go away); g is
+        // off the candidate list either way.
         std::array<uint64_t, 64> removed{};
-        m_pool.for_chunks(m_work_pairs.size(), min_parallel,
-                          [&](int thread, size_t begin, size_t end) {
-                              for (size_t n = begin; n < end; ++n) {
-                                  FreePair& p = m_work_pairs[n];
-                                  if (!(m_grid.load(p.f) & cell::present)) {
-                                      p.f = k_invalid;
-                                      continue;
-                                  }
-                                  m_policy.removed(p.f, p.g, k);
-                                  m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present,
-                                                           std::memory_order_relaxed);
-                                  m_grid.atomic(p.g).store(m_grid.load(p.g) & ~cell::present,
-                                                           std::memory_order_relaxed);
-                                  ++removed[thread];
-                              }
-                          });
+        m_pool.for_chunks(
+            m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
+                for (size_t n = begin; n < end; ++n) {
+                    FreePair& p = m_work_pairs[n];
+                    const uint8_t g_state = m_grid.load(p.g) & ~cell::queued;
+                    if (!(m_grid.load(p.f) & cell::present)) {
+                        m_grid.atomic(p.g).store(g_state, std::memory_order_relaxed);
+                        p.f = k_invalid;
+                        continue;
+                    }
+                    m_policy.removed(p.f, p.g, k);
+                    m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present,
+                                             std::memory_order_relaxed);
+                    m_grid.atomic(p.g).store(g_state & ~cell::present, std::memory_order_relaxed);
+                    ++removed[thread];
+                }
+            });
         // Phase 2: faces of removed cells whose coface count dropped to one are new candidates.
         m_pool.for_chunks(m_work_pairs.size(), min_parallel,
                           [&](int thread, size_t begin, size_t end) {
@@ -289,12 +291,14 @@ private:
             }
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || !try_queue(h, concurrent)) continue;
-            // Freed within the iteration: it may still go now, in a later step, if f is in L.
+            // Freed within the iteration: it goes now, in a later step, if f is in L (unless f
+            // goes first, leaving h a facet); else it is a candidate for the next iteration.
             const int h_step = step_of(h_table, slot);
             const FreePair pair{h, static_cast<uint32_t>(h + h_table.cofaces[slot])};
-            m_next[thread].push_back(pair);
             if (h_step > step && removable(h, s) && in_l(pair.f))
                 m_buckets[h_step][thread].push_back(pair);
+            else
+                m_next[thread].push_back(pair);
         }
     }
 
