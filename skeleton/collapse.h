@@ -156,7 +156,7 @@ private:
                     }
                     m_border[thread].push_back(p.f);
                     if (!removable(p.g, s)) {
-                        m_next[thread].push_back(p);  // still queued
+                        m_next[thread].push_back(p);  // free again next iteration
                         continue;
                     }
                     m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
@@ -302,8 +302,10 @@ private:
         }
     }
 
-    // Clears the queued marks left on the candidate list when the run stops early.
+    // Clears the queued marks left on the candidate list when the run stops early, and the
+    // Border list of a last scan that found only pairs of W.
     void clear_queue() {
+        for (auto& list : m_border) list.clear();
         for (auto& list : m_next) {
             for (const FreePair& p : list)
                 m_grid.data()[p.g] &= static_cast<uint8_t>(~cell::queued);

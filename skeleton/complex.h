@@ -22,7 +22,7 @@ namespace cell {
 inline constexpr uint8_t present = 1;  // the face is in X
 inline constexpr uint8_t protect = 2;  // the face is in W: never removed
 inline constexpr uint8_t border = 4;   // the face is in Border(X) of the current iteration
-inline constexpr uint8_t queued = 8;   // the face is on the collapse's candidate list
+inline constexpr uint8_t queued = 8;   // the collapse found the face newly free (pushed once)
 inline constexpr int type_shift = 4;   // bits 4..6: x, y, z coordinate odd
 inline constexpr uint8_t type_mask = 7 << type_shift;
 inline int type(uint8_t state) {

@@ -133,7 +133,8 @@ uint32_t first_w_removal(const DeathMap& dates, const std::vector<uint32_t>& edg
         const uint16_t d = dates.death(edge);
         if (d != k_never) first = std::min<uint32_t>(first, d);
     }
-    return first;
+    // An edge not in X (death 0) would mean iteration 0: start from X.
+    return std::max<uint32_t>(first, 1);
 }
 
 CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
@@ -154,9 +155,13 @@ CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
         });
     }
     for (uint32_t edge : edges) protect_edge(grid, edge);
-    if (skip == k_unbounded_layers) return {};
+    // The run's iterations count those skipped (all of the unconstrained run's when skip = ∞);
+    // its pairs are only those removed after the skip.
+    if (skip == k_unbounded_layers) return {dates.iterations, 0};
     // A state part-way through the run is not pure: edges and vertices may be free.
-    return par_dir_collapse(grid, k_unbounded_layers, pool, skip == 0);
+    CollapseReport report = par_dir_collapse(grid, k_unbounded_layers, pool, skip == 0);
+    report.iterations = report.iterations > 0 ? skip + report.iterations : skip;
+    return report;
 }
 
 CollapseReport thin_online(CellGrid& grid, const DistanceMaps& maps, Loc1Rule rule,

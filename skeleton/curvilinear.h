@@ -28,14 +28,15 @@ std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
 
 // The first iteration of the unconstrained run that removes a cell of W = the edges with
 // their vertices (a vertex goes no earlier than its edges, so the edges' deaths tell);
-// k_unbounded_layers when none is ever removed. Before it, ParDirCollapse(X, W, ·) and
-// ParDirCollapse(X, ∅, ·) remove the same pairs: Border and L do not depend on W, and no pair
-// of any G has its g in W, since each of them dies then.
+// k_unbounded_layers when none is ever removed (1 for an edge not in X). Before it,
+// ParDirCollapse(X, W, ·) and ParDirCollapse(X, ∅, ·) remove the same pairs: Border and L do not
+// depend on W, and no pair of any G has its g in W, since each of them dies then.
 uint32_t first_w_removal(const DeathMap& dates, const std::vector<uint32_t>& edges);
 
 // Alg. 2: ParDirCollapse(X, W, ∞) with W = the edges and their vertices. grid is X's grid
 // after the dates run. With shortcut, the run starts from the unconstrained run's state after
-// first_w_removal - 1 iterations (the same pairs would go until then); without, from X.
+// first_w_removal - 1 iterations (the same pairs would go until then); without, from X. The
+// report's iterations are the whole run's either way; its pairs, those after the start.
 CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
                               const std::vector<uint32_t>& edges, WorkerPool& pool,
                               bool shortcut = true);

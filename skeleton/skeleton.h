@@ -45,7 +45,7 @@ struct Stats {
     Betti betti_void;
     Betti betti_skeleton;
     uint32_t date_iterations = 0;  // iterations of the unconstrained run (0 when online)
-    uint32_t thin_iterations = 0;  // iterations of the constrained (or online) run
+    uint32_t thin_iterations = 0;  // iterations of the whole constrained run, or the online run
     uint64_t loc1_edges = 0;       // edges protected by LOC₁
     uint64_t memory_estimate = 0;  // bytes, the figure checked before allocating
     StageSeconds seconds;          // wall clock

@@ -37,9 +37,10 @@ TEST(Curvilinear, ShortcutGivesTheRunFromX) {
             Prepared a = prepare(v, pool);
             const std::vector<uint32_t> edges = loc1_edges(a.grid, a.dates, a.maps, rule, pool);
             CellGrid b = a.grid.clone();
-            thin_to_curves(a.grid, a.dates, edges, pool, true);
-            thin_to_curves(b, a.dates, edges, pool, false);
+            const CollapseReport from_shortcut = thin_to_curves(a.grid, a.dates, edges, pool, true);
+            const CollapseReport from_x = thin_to_curves(b, a.dates, edges, pool, false);
             EXPECT_EQ(a.grid.presence_raw(), b.presence_raw()) << v.name;
+            EXPECT_EQ(from_shortcut.iterations, from_x.iterations) << v.name;
         }
     }
 }
