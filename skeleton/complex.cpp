@@ -6,6 +6,7 @@
 
 namespace vkskel::skeleton {
 
+// No void, written by a one-thread pool that lives for the delegated call.
 CellGrid::CellGrid(glm::ivec3 voxel_dims)
     : CellGrid(voxel_dims, nullptr, *std::make_unique<WorkerPool>(1)) {}
 

@@ -143,17 +143,7 @@ CollapseReport thin_to_curves(CellGrid& grid, const DeathMap& dates,
     // there is nothing left to do but to protect W).
     const uint32_t first = shortcut ? first_w_removal(dates, edges) : 1;
     const uint32_t skip = first == k_unbounded_layers ? k_unbounded_layers : first - 1;
-    if (skip != k_unbounded_layers) {
-        uint8_t* state = grid.data();
-        pool.for_chunks(grid.cell_count(), 1 << 20, [&](int, size_t begin, size_t end) {
-            for (size_t i = begin; i < end; ++i) {
-                const uint16_t d = dates.death(static_cast<uint32_t>(i));
-                const bool alive = d != k_not_in_x && (d == k_never || d > skip);
-                state[i] = static_cast<uint8_t>((state[i] & cell::type_mask) |
-                                                (alive ? cell::present : 0));
-            }
-        });
-    }
+    if (skip != k_unbounded_layers) restore_from_dates(grid, dates, skip, pool);
     for (uint32_t edge : edges) protect_edge(grid, edge);
     // The run's iterations count those skipped (all of the unconstrained run's when skip = ∞);
     // its pairs are only those removed after the skip.

@@ -30,12 +30,15 @@ DeathMap compute_dates(CellGrid& grid, WorkerPool& pool) {
     return map;
 }
 
-void restore_from_dates(CellGrid& grid, const DeathMap& dates, WorkerPool& pool) {
+void restore_from_dates(CellGrid& grid, const DeathMap& dates, uint32_t iterations,
+                        WorkerPool& pool) {
     uint8_t* state = grid.data();
+    const uint16_t* death = dates.data();
+    // Present: dies after those iterations (k_never is above any count; not in X is 0).
     pool.for_chunks(grid.cell_count(), 1 << 20, [&](int, size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             const uint8_t keep = state[i] & cell::type_mask;
-            state[i] = dates.in_x(static_cast<uint32_t>(i)) ? (keep | cell::present) : keep;
+            state[i] = death[i] > iterations ? (keep | cell::present) : keep;
         }
     });
 }

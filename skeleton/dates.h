@@ -38,6 +38,7 @@ public:
     }
 
     uint16_t* data() { return m_death.data(); }
+    const uint16_t* data() const { return m_death.data(); }
     void set(uint32_t cell, uint16_t date) { m_death[cell] = date; }
     uint32_t iterations = 0;  // iterations of the unconstrained run
     void release() { m_death.reset(); }
@@ -64,7 +65,9 @@ private:
 // Runs ParDirCollapse(X, ∅, ∞) on grid (which is left collapsed) and returns every date.
 DeathMap compute_dates(CellGrid& grid, WorkerPool& pool);
 
-// Puts back into grid every cell that was in X before the dates run (present = death != 0).
-void restore_from_dates(CellGrid& grid, const DeathMap& dates, WorkerPool& pool);
+// Puts grid in the state of the unconstrained run after `iterations` of its iterations (0: X
+// itself): a cell is present when it dies later. Every other bit is cleared but the type.
+void restore_from_dates(CellGrid& grid, const DeathMap& dates, uint32_t iterations,
+                        WorkerPool& pool);
 
 }  // namespace vkskel::skeleton
