@@ -147,6 +147,7 @@ private:
         std::array<size_t, 64> removable_pairs{};
         m_pool.for_chunks(
             m_work_pairs.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
+                size_t found = 0;  // stored once: the threads' counts share a cache line
                 for (size_t n = begin; n < end; ++n) {
                     const FreePair p = m_work_pairs[n];
                     const uint8_t s = m_grid.load(p.g);
@@ -161,8 +162,9 @@ private:
                     }
                     m_grid.atomic(p.g).store(s & ~cell::queued, std::memory_order_relaxed);
                     m_buckets[step_of_pair(p)][thread].push_back(p);
-                    ++removable_pairs[thread];
+                    ++found;
                 }
+                removable_pairs[thread] = found;
             });
         size_t pairs = 0;
         for (size_t count : removable_pairs) pairs += count;
@@ -172,7 +174,7 @@ private:
     // Sets (or clears) the border bit of every f found by the scan.
     void set_border(bool on) {
         size_t total = 0;
-        for (const auto& list : m_border) total += list.size();
+        for (size_t t = 0; t < m_border.size(); ++t) total += m_border[t].size();
         auto mark = [&](int thread) {
             for (uint32_t f : m_border[thread]) {
                 const uint8_t s = m_grid.load(f);
@@ -222,6 +224,7 @@ private:
         std::array<uint64_t, 64> removed{};
         m_pool.for_chunks(
             m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
+                uint64_t count = 0;  // stored once, as in scan_candidates
                 for (size_t n = begin; n < end; ++n) {
                     FreePair& p = m_work_pairs[n];
                     const uint8_t g_state = m_grid.load(p.g) & ~cell::queued;
@@ -234,8 +237,9 @@ private:
                     m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present,
                                              std::memory_order_relaxed);
                     m_grid.atomic(p.g).store(g_state & ~cell::present, std::memory_order_relaxed);
-                    ++removed[thread];
+                    ++count;
                 }
+                removed[thread] = count;
             });
         // Phase 2: faces of removed cells whose coface count dropped to one are new candidates.
         m_pool.for_chunks(m_work_pairs.size(), min_parallel,
@@ -305,20 +309,20 @@ private:
     // Clears the queued marks left on the candidate list when the run stops early, and the
     // Border list of a last scan that found only pairs of W.
     void clear_queue() {
-        for (auto& list : m_border) list.clear();
-        for (auto& list : m_next) {
-            for (const FreePair& p : list)
+        for (size_t t = 0; t < m_next.size(); ++t) {
+            m_border[t].clear();
+            for (const FreePair& p : m_next[t])
                 m_grid.data()[p.g] &= static_cast<uint8_t>(~cell::queued);
-            list.clear();
+            m_next[t].clear();
         }
     }
 
     template <class T>
-    static void flatten(std::vector<std::vector<T>>& lists, std::vector<T>& out) {
+    static void flatten(PerThread<std::vector<T>>& lists, std::vector<T>& out) {
         out.clear();
-        for (auto& list : lists) {
-            out.insert(out.end(), list.begin(), list.end());
-            list.clear();
+        for (size_t t = 0; t < lists.size(); ++t) {
+            out.insert(out.end(), lists[t].begin(), lists[t].end());
+            lists[t].clear();
         }
     }
 
@@ -327,9 +331,9 @@ private:
     WorkerPool& m_pool;
     size_t m_parallel_min;
     bool m_pure = true;
-    std::vector<std::vector<FreePair>> m_next;    // per thread: candidate pairs for the next scan
-    std::vector<std::vector<uint32_t>> m_border;  // per thread: Border(X) of this iteration
-    std::array<std::vector<std::vector<FreePair>>, k_step_count> m_buckets;  // per step, thread
+    PerThread<std::vector<FreePair>> m_next;    // candidate pairs for the next scan
+    PerThread<std::vector<uint32_t>> m_border;  // Border(X) of this iteration
+    std::array<PerThread<std::vector<FreePair>>, k_step_count> m_buckets;  // per step
     std::vector<FreePair> m_work_pairs;
 };
 

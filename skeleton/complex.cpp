@@ -118,14 +118,14 @@ glm::ivec3 CellGrid::coords(uint32_t index) const {
 }
 
 std::array<uint64_t, 4> CellGrid::count_by_dimension(WorkerPool& pool) const {
-    std::vector<std::array<uint64_t, 4>> partial(static_cast<size_t>(pool.size()), {0, 0, 0, 0});
+    PerThread<std::array<uint64_t, 4>> partial(static_cast<size_t>(pool.size()), {0, 0, 0, 0});
     for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3) {
         const uint8_t s = m_state[i];
         if (s & cell::present) ++partial[thread][cell::dimension_of_type(cell::type(s))];
     });
     std::array<uint64_t, 4> total{0, 0, 0, 0};
-    for (const auto& p : partial)
-        for (int d = 0; d < 4; ++d) total[d] += p[d];
+    for (size_t t = 0; t < partial.size(); ++t)
+        for (int d = 0; d < 4; ++d) total[d] += partial[t][d];
     return total;
 }
 

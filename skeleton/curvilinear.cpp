@@ -76,8 +76,8 @@ private:
 
     // The first iteration at whose start the edge, still present, passes the threshold.
     void schedule_pending() {
-        for (auto& list : m_pending) {
-            for (const Pending& p : list) {
+        for (size_t t = 0; t < m_pending.size(); ++t) {
+            for (const Pending& p : m_pending[t]) {
                 const glm::ivec3 k = m_grid.coords(p.edge);
                 const uint32_t threshold =
                     m_rule == Loc1Rule::birth
@@ -88,7 +88,7 @@ private:
                 if (when >= m_schedule.size()) m_schedule.resize(when + 1);
                 m_schedule[when].push_back(p.edge);
             }
-            list.clear();
+            m_pending[t].clear();
         }
     }
 
@@ -96,7 +96,7 @@ private:
     const DistanceMaps& m_maps;
     Loc1Rule m_rule;
     DeathMap m_dates;
-    std::vector<std::vector<Pending>> m_pending;
+    PerThread<std::vector<Pending>> m_pending;
     std::vector<std::vector<uint32_t>> m_schedule;
 };
 
@@ -117,13 +117,14 @@ bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps&
 
 std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
                                  const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool) {
-    std::vector<std::vector<uint32_t>> kept(static_cast<size_t>(pool.size()));
+    PerThread<std::vector<uint32_t>> kept(static_cast<size_t>(pool.size()));
     grid.for_each_cell_of_dimension(pool, 1, [&](int thread, uint32_t i, glm::ivec3 k) {
         if (dates.in_x(i) && keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
     });
     // Threads own increasing z ranges: the concatenation is sorted.
     std::vector<uint32_t> edges;
-    for (const auto& list : kept) edges.insert(edges.end(), list.begin(), list.end());
+    for (size_t t = 0; t < kept.size(); ++t)
+        edges.insert(edges.end(), kept[t].begin(), kept[t].end());
     return edges;
 }
 

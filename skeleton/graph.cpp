@@ -14,7 +14,7 @@ struct PresentCells {
 };
 
 PresentCells collect_cells(const CellGrid& thin, WorkerPool& pool) {
-    std::vector<PresentCells> partial(static_cast<size_t>(pool.size()));
+    PerThread<PresentCells> partial(static_cast<size_t>(pool.size()));
     thin.for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3) {
         const uint8_t s = thin.state(i);
         if (!(s & cell::present)) return;
@@ -24,9 +24,9 @@ PresentCells collect_cells(const CellGrid& thin, WorkerPool& pool) {
     // Threads own increasing z ranges, so concatenation keeps the order.
     PresentCells all;
     for (int d = 0; d < 3; ++d) {
-        for (const PresentCells& p : partial) {
-            all.by_dimension[d].insert(all.by_dimension[d].end(), p.by_dimension[d].begin(),
-                                       p.by_dimension[d].end());
+        for (size_t t = 0; t < partial.size(); ++t) {
+            const std::vector<uint32_t>& part = partial[t].by_dimension[d];
+            all.by_dimension[d].insert(all.by_dimension[d].end(), part.begin(), part.end());
         }
     }
     return all;

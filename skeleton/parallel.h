@@ -13,6 +13,25 @@
 
 namespace vkskel::skeleton {
 
+// One T per thread, each in cache lines of its own: threads that update their own counters or
+// lists all the time would otherwise share the lines where neighbouring ones lie.
+template <class T>
+class PerThread {
+public:
+    PerThread() = default;
+    explicit PerThread(size_t threads, const T& value = T()) : m_slots(threads, Slot{value}) {}
+    void resize(size_t threads) { m_slots.resize(threads); }
+    size_t size() const { return m_slots.size(); }
+    T& operator[](size_t thread) { return m_slots[thread].value; }
+    const T& operator[](size_t thread) const { return m_slots[thread].value; }
+
+private:
+    struct alignas(64) Slot {
+        T value;
+    };
+    std::vector<Slot> m_slots;
+};
+
 class WorkerPool {
 public:
     // threads <= 0: one per hardware thread.
