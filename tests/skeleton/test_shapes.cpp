@@ -1,8 +1,9 @@
 // The expected shapes: a straight tube thins to one curve along its axis, a flat slab to a
-// curve (no square), and on every synthetic volume each void voxel maps to a node and every
-// node lies in the void.
+// curve (no square), and on every synthetic volume each void voxel maps to a node (the nearest,
+// ties to the smallest index, whatever the threads) and every node lies in the void.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -112,6 +113,73 @@ TEST(Shapes, EveryVoidVoxelMapsToANodeAndEveryNodeIsInTheVoid) {
             EXPECT_EQ(d.x + d.y + d.z, 2) << v.name;
         }
     }
+}
+
+// Per node, the 6-neighbour geodesic distance of every voxel from the node's seeds: the void
+// voxels around its vertex that no earlier node took (-1: out of its reach).
+std::vector<std::vector<int>> node_distances(const Volume& v, const SkeletonGraph& graph) {
+    const VoxelGrid& g = v.grid;
+    std::vector<int32_t> owner(v.void_mask.size(), -1);
+    std::vector<std::vector<int>> distance(graph.nodes.size());
+    for (size_t n = 0; n < graph.nodes.size(); ++n) {
+        std::vector<glm::ivec3> queue;
+        distance[n].assign(v.void_mask.size(), -1);
+        for (int dz = -1; dz <= 0; ++dz)
+            for (int dy = -1; dy <= 0; ++dy)
+                for (int dx = -1; dx <= 0; ++dx) {
+                    const glm::ivec3 p = graph.nodes[n].vertex / 2 + glm::ivec3(dx, dy, dz);
+                    if (!g.contains(p) || !v.void_mask[g.index(p)] || owner[g.index(p)] >= 0)
+                        continue;
+                    owner[g.index(p)] = static_cast<int32_t>(n);
+                    distance[n][g.index(p)] = 0;
+                    queue.push_back(p);
+                }
+        for (size_t head = 0; head < queue.size(); ++head) {
+            const glm::ivec3 p = queue[head];
+            for (int a = 0; a < 6; ++a) {
+                glm::ivec3 q = p;
+                q[a / 2] += a % 2 ? 1 : -1;
+                if (!g.contains(q) || !v.void_mask[g.index(q)] || distance[n][g.index(q)] >= 0)
+                    continue;
+                distance[n][g.index(q)] = distance[n][g.index(p)] + 1;
+                queue.push_back(q);
+            }
+        }
+    }
+    return distance;
+}
+
+TEST(Shapes, NodeGridGivesTheNearestNodeOfSmallestIndex) {
+    const std::vector<Volume> volumes = {testing::room_with_torus(20), testing::corridor_maze(20),
+                                         testing::random_blobs(18, 3, 10),
+                                         testing::random_blobs(18, 4, 10)};
+    for (const Volume& v : volumes) {
+        const Result r = build_skeleton_from_void(v.grid, v.void_mask, Options{});
+        const auto distance = node_distances(v, r.graph);
+        size_t checked = 0;
+        for (size_t i = 0; i < v.void_mask.size(); ++i) {
+            int nearest = -1, best = 0;
+            for (size_t n = 0; n < distance.size(); ++n) {
+                const int d = distance[n][i];
+                if (d >= 0 && (nearest < 0 || d < best)) nearest = static_cast<int>(n), best = d;
+            }
+            if (nearest < 0) continue;  // reached only through an edge or a corner
+            ASSERT_EQ(r.node_grid[i], nearest) << v.name << " voxel " << i << " at " << best;
+            ++checked;
+        }
+        const size_t void_voxels = std::count(v.void_mask.begin(), v.void_mask.end(), 1);
+        EXPECT_GT(checked, void_voxels / 2) << v.name;
+    }
+}
+
+TEST(Shapes, NodeGridDoesNotDependOnTheThreads) {
+    const Volume v = testing::random_blobs(40, 5, 14);
+    Options one, three;
+    one.threads = 1, three.threads = 3;
+    const Result a = build_skeleton_from_void(v.grid, v.void_mask, one);
+    const Result b = build_skeleton_from_void(v.grid, v.void_mask, three);
+    ASSERT_EQ(a.graph.nodes.size(), b.graph.nodes.size());
+    EXPECT_EQ(a.node_grid, b.node_grid);
 }
 
 TEST(Shapes, NodeAtReadsTheNodeGrid) {
