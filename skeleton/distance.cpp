@@ -36,34 +36,6 @@ void relax_rows(uint16_t* first, size_t n, size_t count, size_t stride) {
     for (size_t i = count - 1; i-- > 0;) relax(first + i * stride, first + (i + 1) * stride);
 }
 
-}  // namespace
-
-std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& void_mask,
-                                   WorkerPool& pool) {
-    const size_t nx = static_cast<size_t>(dims.x), ny = static_cast<size_t>(dims.y),
-                 nz = static_cast<size_t>(dims.z);
-    const size_t plane = nx * ny;
-    std::vector<uint16_t> d(void_mask.size());
-    // x lines, then y lines, plane by plane (0 off the void, "far" on it).
-    pool.for_chunks(nz, 2, [&](int, size_t begin, size_t end) {
-        for (size_t z = begin; z < end; ++z) {
-            for (size_t y = 0; y < ny; ++y) {
-                const size_t row = (y + ny * z) * nx;
-                for (size_t x = 0; x < nx; ++x) d[row + x] = void_mask[row + x] ? k_far : 0;
-                relax_line(&d[row], nx);
-            }
-            relax_rows(&d[plane * z], nx, ny, nx);
-        }
-    });
-    // z lines, a block of rows of every plane per thread.
-    pool.for_chunks(ny, 2, [&](int, size_t begin, size_t end) {
-        relax_rows(&d[begin * nx], (end - begin) * nx, nz, plane);
-    });
-    return d;
-}
-
-namespace {
-
 // Ball centres, bucketed by radius: voxels with no 6-neighbour at D + 1 (whose ball is not
 // inside a neighbour's).
 std::vector<std::vector<uint32_t>> ball_centres(glm::ivec3 dims,
@@ -133,6 +105,30 @@ std::vector<uint16_t> paint_balls(glm::ivec3 dims,
 }
 
 }  // namespace
+
+std::vector<uint16_t> distance_map(glm::ivec3 dims, const std::vector<uint8_t>& void_mask,
+                                   WorkerPool& pool) {
+    const size_t nx = static_cast<size_t>(dims.x), ny = static_cast<size_t>(dims.y),
+                 nz = static_cast<size_t>(dims.z);
+    const size_t plane = nx * ny;
+    std::vector<uint16_t> d(void_mask.size());
+    // x lines, then y lines, plane by plane (0 off the void, "far" on it).
+    pool.for_chunks(nz, 2, [&](int, size_t begin, size_t end) {
+        for (size_t z = begin; z < end; ++z) {
+            for (size_t y = 0; y < ny; ++y) {
+                const size_t row = (y + ny * z) * nx;
+                for (size_t x = 0; x < nx; ++x) d[row + x] = void_mask[row + x] ? k_far : 0;
+                relax_line(&d[row], nx);
+            }
+            relax_rows(&d[plane * z], nx, ny, nx);
+        }
+    });
+    // z lines, a block of rows of every plane per thread.
+    pool.for_chunks(ny, 2, [&](int, size_t begin, size_t end) {
+        relax_rows(&d[begin * nx], (end - begin) * nx, nz, plane);
+    });
+    return d;
+}
 
 std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& distance,
                                   bool wide_reach) {
