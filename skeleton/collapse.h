@@ -143,7 +143,7 @@ private:
     // buckets of their steps, those of W back on the list for the next iteration. Returns the
     // number of pairs outside W.
     size_t scan_candidates() {
-        flatten(m_next, m_work_pairs);
+        gather_lists(m_next, m_work_pairs);
         std::array<size_t, 64> removable_pairs{};
         m_pool.for_chunks(
             m_work_pairs.size(), m_parallel_min, [&](int thread, size_t begin, size_t end) {
@@ -214,7 +214,7 @@ private:
     // One (axis, orientation, dimension) step: remove the step's pairs that are still free,
     // then look at the faces of what went for newly free pairs.
     uint64_t run_step(int step, uint32_t k) {
-        flatten(m_buckets[step], m_work_pairs);
+        gather_lists(m_buckets[step], m_work_pairs);
         if (m_work_pairs.empty()) return 0;
         const bool concurrent = m_work_pairs.size() >= m_parallel_min && m_pool.size() > 1;
         const int f_dimension = 3 - step % 3;
@@ -314,15 +314,6 @@ private:
             for (const FreePair& p : m_next[t])
                 m_grid.data()[p.g] &= static_cast<uint8_t>(~cell::queued);
             m_next[t].clear();
-        }
-    }
-
-    template <class T>
-    static void flatten(PerThread<std::vector<T>>& lists, std::vector<T>& out) {
-        out.clear();
-        for (size_t t = 0; t < lists.size(); ++t) {
-            out.insert(out.end(), lists[t].begin(), lists[t].end());
-            lists[t].clear();
         }
     }
 

@@ -123,8 +123,7 @@ std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
     });
     // Threads own increasing z ranges: the concatenation is sorted.
     std::vector<uint32_t> edges;
-    for (size_t t = 0; t < kept.size(); ++t)
-        edges.insert(edges.end(), kept[t].begin(), kept[t].end());
+    gather_lists(kept, edges);
     return edges;
 }
 

@@ -32,6 +32,16 @@ private:
     std::vector<Slot> m_slots;
 };
 
+// Replaces out with the threads' lists, thread 0's first, and empties them.
+template <class T>
+void gather_lists(PerThread<std::vector<T>>& lists, std::vector<T>& out) {
+    out.clear();
+    for (size_t t = 0; t < lists.size(); ++t) {
+        out.insert(out.end(), lists[t].begin(), lists[t].end());
+        lists[t].clear();
+    }
+}
+
 class WorkerPool {
 public:
     // threads <= 0: one per hardware thread.
