@@ -7,6 +7,7 @@
 #include <string>
 
 #include "host/error.h"
+#include "host/gltf_accessor.h"
 
 namespace vkskel::gltf {
 namespace {
@@ -25,9 +26,19 @@ public:
 
     // A finite number from the file; `clamp` limits it to [lo, hi] and notes when it did.
     float number(double value, const char* what, double lo, double hi) {
-        if (!std::isfinite(value)) throw Error(m_name + ": " + what + " is not a finite number");
+        finite_float(value, m_name + ": " + what);
         if (value < lo || value > hi) m_clamped.insert(what);
         return float(std::clamp(value, lo, hi));
+    }
+
+    // The emission, factor times strength, refused when the product leaves the float range.
+    glm::vec3 emission(glm::vec3 factor, float strength) {
+        const glm::vec3 e = factor * strength;
+        if (!std::isfinite(e.x + e.y + e.z))
+            throw Error(m_name +
+                        ": emissiveFactor times emissiveStrength is beyond the 32-bit "
+                        "float range");
+        return e;
     }
 
     // A vector of `n` numbers (the first three go to the result).
@@ -87,7 +98,7 @@ void read_factors(const tinygltf::Material& source, MaterialReader& read, Materi
     m.roughness = read.number(pbr.roughnessFactor, "roughnessFactor", 0.0, 1.0);
     const glm::vec3 emissive = read.vector(source.emissiveFactor, 3, "emissiveFactor", 0.0, kInf);
     const auto& strength = read.extension(source, "KHR_materials_emissive_strength");
-    m.emission = emissive * read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf);
+    m.emission = read.emission(emissive, read.field(strength, "emissiveStrength", 1.0f, 0.0, kInf));
     const auto& specular = read.extension(source, "KHR_materials_specular");
     m.specular = read.field(specular, "specularFactor", 1.0f, 0.0, 1.0);
     m.specular_color = read.field3(specular, "specularColorFactor", glm::vec3(1.0f), 0.0, kInf);

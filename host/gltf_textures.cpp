@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "host/error.h"
+#include "host/gltf_accessor.h"
 
 namespace vkskel::gltf {
 namespace {
@@ -28,9 +29,8 @@ float number_member(const tinygltf::Value& object, const char* key, float fallba
                     const std::string& what) {
     if (!object.Has(key)) return fallback;
     const tinygltf::Value& value = object.Get(key);
-    if (!value.IsNumber() || !std::isfinite(value.GetNumberAsDouble()))
-        throw Error(what + ": " + key + " is not a finite number");
-    return float(value.GetNumberAsDouble());
+    if (!value.IsNumber()) throw Error(what + ": " + key + " is not a finite number");
+    return finite_float(value.GetNumberAsDouble(), what + ": " + key);
 }
 
 // An optional member of two finite numbers.
@@ -40,9 +40,8 @@ glm::vec2 vec2_member(const tinygltf::Value& object, const char* key, glm::vec2 
     const tinygltf::Value& value = object.Get(key);
     const auto element = [&](int i) {
         const tinygltf::Value& v = value.Get(i);
-        if (!v.IsNumber() || !std::isfinite(v.GetNumberAsDouble()))
-            throw Error(what + ": " + key + " must be two finite numbers");
-        return float(v.GetNumberAsDouble());
+        if (!v.IsNumber()) throw Error(what + ": " + key + " must be two finite numbers");
+        return finite_float(v.GetNumberAsDouble(), what + ": " + key);
     };
     if (!value.IsArray() || value.ArrayLen() != 2)
         throw Error(what + ": " + key + " must be two finite numbers");

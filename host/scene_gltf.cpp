@@ -54,22 +54,29 @@ constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr uint32_t kChunkJson = 0x4E4F534A;
 constexpr uint32_t kChunkBin = 0x004E4942;
 
-// Sends warnings to LoadOptions::warn (or stderr), each prefixed by the file.
+// Collects warnings, each prefixed by the file, and sends them to LoadOptions::warn (or stderr)
+// once the file has loaded: a refused file gets its one error line and nothing else.
 class Warner {
 public:
     Warner(const LoadOptions& options, std::string path)
         : m_warn(options.warn), m_path(std::move(path)) {}
     void operator()(const std::string& message) const {
-        const std::string line = m_path + ": " + message;
-        if (m_warn)
-            m_warn(line);
-        else
-            std::cerr << "warning: " << line << "\n";
+        m_lines.push_back(m_path + ": " + message);
+    }
+    void send() const {
+        for (const std::string& line : m_lines) {
+            if (m_warn)
+                m_warn(line);
+            else
+                std::cerr << "warning: " << line << "\n";
+        }
+        m_lines.clear();
     }
 
 private:
     std::function<void(const std::string&)> m_warn;
     std::string m_path;
+    mutable std::vector<std::string> m_lines;
 };
 
 // Cuts the payload out of "data:...;base64,PAYLOAD" (tinygltf quotes whole URIs in errors).
@@ -249,10 +256,18 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
     tinygltf::Model model;
     std::string err, warnings;
     const unsigned int size = unsigned(bytes.size());
-    const bool ok =
-        glb ? loader.LoadBinaryFromMemory(&model, &err, &warnings, bytes.data(), size, base)
-            : loader.LoadASCIIFromString(&model, &err, &warnings,
-                                         reinterpret_cast<const char*>(bytes.data()), size, base);
+    bool ok = false;
+    // tinygltf throws on some malformed files (a GLB buffer of byteLength 0: out_of_range).
+    try {
+        ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warnings, bytes.data(), size, base)
+                 : loader.LoadASCIIFromString(&model, &err, &warnings,
+                                              reinterpret_cast<const char*>(bytes.data()), size,
+                                              base);
+    } catch (const std::bad_alloc&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error("malformed glTF: the parser failed (" + one_line(e.what()) + ")");
+    }
     if (!ok && err.find("Failed to decode 'uri' for image[") != std::string::npos)
         throw Error("an image's data: URI cannot be decoded (" + one_line(err) + ")");
     if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
@@ -746,13 +761,16 @@ void check_cameras(const tinygltf::Model& model) {
         if (camera.type != "perspective") continue;
         const auto& p = camera.perspective;
         const std::string name = "camera " + std::to_string(i);
-        if (!(p.yfov > 0.0 && p.yfov < std::numbers::pi))
-            throw Error(name + ": yfov " + std::to_string(p.yfov) + " is not in (0, pi)");
-        if (!(p.aspectRatio >= 0.0) || !std::isfinite(p.aspectRatio))
+        // yfov as the float it becomes (1e-300 is a positive double but a zero float).
+        if (!(float(p.yfov) > 0.0f && p.yfov < std::numbers::pi))
+            throw Error(name + ": yfov " + gltf::number_text(p.yfov) + " is not in (0, pi)");
+        if (!(p.aspectRatio >= 0.0))
             throw Error(name + ": aspectRatio " + std::to_string(p.aspectRatio) +
                         " is not positive");
-        if (!(p.znear >= 0.0) || !std::isfinite(p.znear))
+        if (!(p.znear >= 0.0))
             throw Error(name + ": znear " + std::to_string(p.znear) + " is negative");
+        gltf::finite_float(p.aspectRatio, name + ": aspectRatio");
+        gltf::finite_float(p.znear, name + ": znear");
     }
 }
 
@@ -768,7 +786,10 @@ Frame node_frame(const glm::dmat4& world, const std::string& what) {
     up = glm::normalize(up - glm::dot(up, forward) * forward);
     if (!std::isfinite(forward.x + forward.y + forward.z + up.x + up.y + up.z))
         throw Error(what + " has a singular transform");
-    return {glm::vec3(world[3]), glm::vec3(forward), glm::vec3(up)};
+    const glm::vec3 position(world[3]);
+    if (!std::isfinite(position.x + position.y + position.z))
+        throw Error(what + " lies beyond the 32-bit float range");
+    return {position, glm::vec3(forward), glm::vec3(up)};
 }
 
 // The camera that node `instance` carries, in world space; false for orthographic ones.
@@ -802,9 +823,10 @@ void check_lights(const tinygltf::Model& model) {
         if (!light.color.empty() && light.color.size() != 3)
             throw Error(name + ": color must have 3 numbers");
         for (double c : light.color)
-            if (!(c >= 0.0) || !std::isfinite(c)) throw Error(name + ": color is not valid");
-        if (!(light.intensity >= 0.0) || !std::isfinite(light.intensity))
-            throw Error(name + ": intensity is negative or not finite");
+            if (!(c >= 0.0)) throw Error(name + ": color is not valid");
+        for (double c : light.color) gltf::finite_float(c, name + ": color");
+        if (!(light.intensity >= 0.0)) throw Error(name + ": intensity is negative or not finite");
+        gltf::finite_float(light.intensity, name + ": intensity");
         const double inner = light.spot.innerConeAngle, outer = light.spot.outerConeAngle;
         if (light.type == "spot" &&
             !(inner >= 0.0 && inner < outer && outer <= std::numbers::pi / 2 + 1e-6))
@@ -1006,11 +1028,14 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
         validate_model(model, warn);
         Scene scene = assemble(model, path, options, warn, budget);
         check_scene(scene, warn, options.external_light);
+        warn.send();
         return scene;
     } catch (const Error& e) {
         throw Error(path + ": " + e.what());
     } catch (const std::bad_alloc&) {
         throw Error(path + ": out of memory");
+    } catch (const std::exception& e) {
+        throw Error(path + ": malformed glTF (" + one_line(e.what()) + ")");
     }
 }
 

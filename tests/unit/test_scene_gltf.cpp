@@ -944,6 +944,62 @@ TEST(SceneGltfBadInput, MalformedMaterialFactors) {
     expect_gltf_error(h, "emissiveStrength is not a number");
 }
 
+// tinygltf throws on some files instead of reporting them (a GLB buffer of byteLength 0).
+TEST(SceneGltfBadInput, ParserExceptionsBecomeOneLineErrors) {
+    std::string glb = lit_triangle().glb();
+    const std::string key = "\"buffers\":[{\"byteLength\":";
+    size_t at = glb.find(key);
+    ASSERT_NE(at, std::string::npos);
+    at += key.size();
+    const size_t end = glb.find('}', at);
+    glb.replace(at, end - at, "0" + std::string(end - at - 1, ' '));
+    TempDir dir;
+    expect_error(dir.write("zero.glb", glb), "malformed glTF");
+}
+
+// Numbers finite as doubles but not as the floats they become are refused, not turned into
+// infinities, NaNs or zeros.
+TEST(SceneGltfBadInput, NumbersBeyondTheFloatRange) {
+    Gltf emissive = lit_triangle();
+    emissive.doc()["materials"][0]["emissiveFactor"] = {1e39, 1, 1};
+    expect_gltf_error(emissive, "emissiveFactor 1e+39 is beyond the 32-bit float range");
+    Gltf product = lit_triangle();
+    product.doc()["materials"][0]["emissiveFactor"] = {1e30, 1, 1};
+    product.doc()["materials"][0]["extensions"]["KHR_materials_emissive_strength"] = {
+        {"emissiveStrength", 1e20}};
+    expect_gltf_error(product, "emissiveFactor times emissiveStrength");
+    Gltf ior = lit_triangle();
+    ior.doc()["materials"][0]["extensions"]["KHR_materials_ior"] = {{"ior", 1e39}};
+    expect_gltf_error(ior, "ior 1e+39");
+    const auto with_camera = [](json perspective, json node = json::object()) {
+        Gltf g = lit_triangle();
+        g.push("cameras", {{"type", "perspective"}, {"perspective", perspective}});
+        node["camera"] = 0;
+        g.doc()["scenes"][0]["nodes"].push_back(g.node(node));
+        return g;
+    };
+    expect_gltf_error(with_camera({{"yfov", 1e-300}, {"znear", 0.1}}), "yfov 1e-300");
+    expect_gltf_error(with_camera({{"yfov", 0.5}, {"znear", 1e39}}), "znear 1e+39");
+    expect_gltf_error(with_camera({{"yfov", 0.5}, {"znear", 0.1}, {"aspectRatio", 1e39}}),
+                      "aspectRatio 1e+39");
+    expect_gltf_error(with_camera({{"yfov", 0.5}, {"znear", 0.1}}, {{"translation", {1e39, 0, 0}}}),
+                      "camera node 1 lies beyond the 32-bit float range");
+    Gltf light = lit_triangle();
+    light.doc()["extensions"]["KHR_lights_punctual"]["lights"] = {
+        {{"type", "point"}, {"intensity", 1e39}}};
+    expect_gltf_error(light, "intensity 1e+39");
+}
+
+// A refused file gets its one error line: warnings found before the refusal are dropped.
+TEST(SceneGltfBadInput, RefusalComesWithoutWarnings) {
+    Gltf g = lit_triangle({{"extensions", {{"EXT_node_thing", json::object()}}}});
+    g.doc()["extensionsUsed"] = {"EXT_node_thing"};
+    g.doc()["scene"] = 99;
+    Warnings w;
+    expect_gltf_error(g, "default scene 99 does not exist", w.options());
+    EXPECT_TRUE(w.lines.empty()) << w.lines.front();
+}
+
 // ---- Warnings: one line each --------------------------------------------------------------------
 
 TEST(SceneGltfWarnings, DegenerateTrianglesSkippedAndCounted) {
