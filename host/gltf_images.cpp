@@ -34,6 +34,46 @@ const char* image_format(std::span<const unsigned char> encoded) {
     return nullptr;
 }
 
+// The entropy-coded data of a JPEG scan from `i` on: the offset of the marker after it (0xFF
+// followed by neither a stuffed 0x00 nor a restart marker).
+size_t skip_scan_data(std::span<const unsigned char> jpeg, size_t i) {
+    for (; i + 1 < jpeg.size(); ++i) {
+        const unsigned char next = jpeg[i + 1];
+        if (jpeg[i] == 0xFF && next != 0x00 && !(next >= 0xD0 && next <= 0xD7)) return i;
+    }
+    return jpeg.size();
+}
+
+// Refuses a JPEG whose Huffman table (DHT segment) lists more than 256 codes: stb_image 2.27
+// writes past its 257-entry array on such tables before it gives up on the file.
+void check_huffman_tables(std::span<const unsigned char> jpeg) {
+    size_t i = 2;  // after the SOI marker
+    while (i + 3 < jpeg.size()) {
+        if (jpeg[i] != 0xFF) return;  // not a marker: stb_image refuses the file itself
+        const unsigned char marker = jpeg[i + 1];
+        if (marker == 0xFF) {  // a fill byte
+            ++i;
+            continue;
+        }
+        if (marker == 0xD9) return;                                  // end of image
+        if ((marker >= 0xD0 && marker <= 0xD7) || marker == 0x01) {  // no length
+            i += 2;
+            continue;
+        }
+        const size_t end = i + 2 + (size_t(jpeg[i + 2]) << 8 | jpeg[i + 3]);
+        // The tables of a DHT segment: class and id, 16 code counts, the codes.
+        for (size_t t = i + 4; marker == 0xC4 && t + 17 <= std::min(end, jpeg.size());) {
+            size_t codes = 0;
+            for (size_t k = 1; k <= 16; ++k) codes += jpeg[t + k];
+            if (codes > 256)
+                throw Error("the JPEG has a Huffman table of " + std::to_string(codes) +
+                            " codes, more than 256");
+            t += 17 + codes;
+        }
+        i = marker == 0xDA ? skip_scan_data(jpeg, end) : end;
+    }
+}
+
 // How messages name image `index`: its name, else its file.
 std::string image_label(const tinygltf::Image& image, int index) {
     std::string label = "image " + std::to_string(index);
@@ -144,6 +184,7 @@ TextureImage decode_image(std::span<const unsigned char> encoded, const std::str
     if (encoded.size() > size_t(INT_MAX))
         throw Error(std::to_string(encoded.size()) + " bytes, more than 2^31");
     const std::string kind = format;
+    if (kind == "JPEG") check_huffman_tables(encoded);
     int width = 0, height = 0, channels = 0;
     if (!stbi_info_from_memory(encoded.data(), int(encoded.size()), &width, &height, &channels))
         throw Error("cannot decode the " + kind + " (" + failure_reason() + ")");

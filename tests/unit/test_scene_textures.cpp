@@ -621,6 +621,18 @@ TEST(SceneTexturesBadInput, ImageThatFailsToDecode) {
     expect_gltf_error(other, "image 0: not a PNG or JPEG image");
 }
 
+// A Huffman table of more than 256 codes is refused before stb_image (2.27 writes past its
+// table on one) sees it.
+TEST(SceneTexturesBadInput, JpegHuffmanTableOfMoreThan256Codes) {
+    std::string bad = jpeg(8, 8, 3, ramp(192));
+    const size_t dht = bad.find("\xFF\xC4");
+    ASSERT_NE(dht, std::string::npos);
+    for (size_t k = 1; k <= 16; ++k) bad[dht + 4 + k] = char(0x20);  // 16 x 32 = 512 codes
+    Gltf g = quad(base_color({{"index", 0}}));
+    texture(g, data_uri_image(g, bad, "image/jpeg"));
+    expect_gltf_error(g, "image 0: the JPEG has a Huffman table of 512 codes, more than 256");
+}
+
 TEST(SceneTexturesBadInput, ImageBufferViewPastItsBuffer) {
     Gltf g = quad(base_color({{"index", 0}}));
     const int image = view_image(g, png(1, 1, 3, {9, 9, 9}));
