@@ -24,6 +24,7 @@
 
 #include "host/gltf_accessor.h"
 #include "host/gltf_images.h"
+#include "host/gltf_integers.h"
 #include "host/gltf_materials.h"
 #include "host/gltf_textures.h"
 #include "host/scene_tangents.h"
@@ -241,12 +242,9 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
     const bool glb = bytes.size() >= 4 && read_u32(bytes, 0) == kGlbMagic;
     const std::string ext = std::filesystem::path(path).extension().string();
     if (!glb && (ext == ".glb" || ext == ".GLB")) throw Error("not a GLB file (bad magic)");
-    if (glb) {
-        const GlbJson json = check_glb(bytes);
-        check_json_depth(bytes.data() + json.offset, json.length);
-    } else {
-        check_json_depth(bytes.data(), bytes.size());
-    }
+    const GlbJson json = glb ? check_glb(bytes) : GlbJson{0, bytes.size()};
+    check_json_depth(bytes.data() + json.offset, json.length);
+    gltf::check_integers(reinterpret_cast<const char*>(bytes.data() + json.offset), json.length);
     tinygltf::TinyGLTF loader;
     uint64_t limit = options.max_bytes;
     loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_whole_file,
@@ -256,18 +254,10 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
     tinygltf::Model model;
     std::string err, warnings;
     const unsigned int size = unsigned(bytes.size());
-    bool ok = false;
-    // tinygltf throws on some malformed files (a GLB buffer of byteLength 0: out_of_range).
-    try {
-        ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warnings, bytes.data(), size, base)
-                 : loader.LoadASCIIFromString(&model, &err, &warnings,
-                                              reinterpret_cast<const char*>(bytes.data()), size,
-                                              base);
-    } catch (const std::bad_alloc&) {
-        throw;
-    } catch (const std::exception& e) {
-        throw Error("malformed glTF: the parser failed (" + one_line(e.what()) + ")");
-    }
+    const bool ok =
+        glb ? loader.LoadBinaryFromMemory(&model, &err, &warnings, bytes.data(), size, base)
+            : loader.LoadASCIIFromString(&model, &err, &warnings,
+                                         reinterpret_cast<const char*>(bytes.data()), size, base);
     if (!ok && err.find("Failed to decode 'uri' for image[") != std::string::npos)
         throw Error("an image's data: URI cannot be decoded (" + one_line(err) + ")");
     if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
@@ -1035,6 +1025,7 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     } catch (const std::bad_alloc&) {
         throw Error(path + ": out of memory");
     } catch (const std::exception& e) {
+        // tinygltf throws on some malformed files (it did on a GLB buffer of byteLength 0).
         throw Error(path + ": malformed glTF (" + one_line(e.what()) + ")");
     }
 }

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <functional>
+
 #include <gtest/gtest.h>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
@@ -944,8 +946,32 @@ TEST(SceneGltfBadInput, MalformedMaterialFactors) {
     expect_gltf_error(h, "emissiveStrength is not a number");
 }
 
-// tinygltf throws on some files instead of reporting them (a GLB buffer of byteLength 0).
-TEST(SceneGltfBadInput, ParserExceptionsBecomeOneLineErrors) {
+// Integer properties are checked before tinygltf reads them: it casts references to int
+// ("mesh": 2^32 would be mesh 0), reads negative sizes as 0, ignores values of the wrong type,
+// and threw std::out_of_range on a GLB buffer of byteLength 0.
+TEST(SceneGltfBadInput, IntegersOutOfRangeOrOfTheWrongType) {
+    const auto expect = [](const std::function<void(json&)>& edit, const std::string& needle) {
+        Gltf g = lit_triangle();
+        edit(g.doc());
+        expect_gltf_error(g, needle);
+    };
+    expect([](json& d) { d["nodes"][0]["mesh"] = uint64_t(1) << 32; },
+           "nodes[0].mesh is 4294967296, not an integer in [0, 2147483647]");
+    expect([](json& d) { d["nodes"][0]["mesh"] = "0"; }, "nodes[0].mesh is a string");
+    expect([](json& d) { d["scene"] = -5; }, "scene is -5, not an integer");
+    expect([](json& d) { d["accessors"][0]["byteOffset"] = -12; },
+           "accessors[0].byteOffset is -12");
+    expect([](json& d) { d["meshes"][0]["primitives"][0]["mode"] = "POINTS"; },
+           "meshes[0].primitives[0].mode is a string");
+    expect([](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 0.5; },
+           "meshes[0].primitives[0].attributes.POSITION is 0.5, not an integer");
+    expect([](json& d) { d["scenes"][0]["nodes"][0] = 0.0; },  // tinygltf would drop it
+           "scenes[0].nodes[0] is 0.0, not an integer");
+    expect(
+        [](json& d) {
+            d["materials"][0]["emissiveTexture"] = {{"index", 0}, {"texCoord", -1}};
+        },
+        "materials[0].emissiveTexture.texCoord is -1");
     std::string glb = lit_triangle().glb();
     const std::string key = "\"buffers\":[{\"byteLength\":";
     size_t at = glb.find(key);
@@ -954,7 +980,7 @@ TEST(SceneGltfBadInput, ParserExceptionsBecomeOneLineErrors) {
     const size_t end = glb.find('}', at);
     glb.replace(at, end - at, "0" + std::string(end - at - 1, ' '));
     TempDir dir;
-    expect_error(dir.write("zero.glb", glb), "malformed glTF");
+    expect_error(dir.write("zero.glb", glb), "buffers[0].byteLength is 0, not an integer in [1, ");
 }
 
 // Numbers finite as doubles but not as the floats they become are refused, not turned into
