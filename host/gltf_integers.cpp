@@ -19,6 +19,7 @@ constexpr Range kReference{0, 2147483647.0};  // indices, enums: tinygltf's int
 // Offsets, lengths, counts: tinygltf's size_t (their products are bounds-checked later).
 constexpr Range kSize{0, 18446744073709551615.0};
 constexpr Range kByteLength{1, 18446744073709551615.0};
+constexpr Range kStride{4, 252};  // and a multiple of 4, which tinygltf checks
 
 // A path pattern: object keys, "#" for any array element, "*" for any object key.
 struct Rule {
@@ -53,7 +54,7 @@ const std::vector<Rule>& rules() {
         {{"bufferViews", "#", "buffer"}, kReference},
         {{"bufferViews", "#", "byteOffset"}, kSize},
         {{"bufferViews", "#", "byteLength"}, kSize},
-        {{"bufferViews", "#", "byteStride"}, kSize},
+        {{"bufferViews", "#", "byteStride"}, kStride},
         {{"bufferViews", "#", "target"}, kReference},
         {{"buffers", "#", "byteLength"}, kByteLength},
         {{"images", "#", "bufferView"}, kReference},

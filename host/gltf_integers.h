@@ -8,7 +8,8 @@ namespace vkskel::gltf {
 
 // Throws Error (naming the property, e.g. "nodes[3].mesh") when an index, count, offset, stride
 // or enum of the glTF schema is not an integer in its range: references and enums in
-// [0, 2^31 - 1], sizes in [0, 2^64 - 1], a buffer's byteLength at least 1.
+// [0, 2^31 - 1], sizes in [0, 2^64 - 1], a buffer's byteLength at least 1, a byteStride in
+// [4, 252].
 void check_integers(const char* json, size_t size);
 
 }  // namespace vkskel::gltf

@@ -80,11 +80,12 @@ private:
     mutable std::vector<std::string> m_lines;
 };
 
-// Cuts the payload out of "data:...;base64,PAYLOAD" (tinygltf quotes whole URIs in errors).
+// Cuts the payload out of "data:...,PAYLOAD" (tinygltf quotes whole URIs in errors).
 std::string without_payloads(std::string text) {
-    for (size_t at = text.find(";base64,"); at != std::string::npos;
-         at = text.find(";base64,", at + 1)) {
-        const size_t begin = at + 8;
+    for (size_t at = text.find("data:"); at != std::string::npos; at = text.find("data:", at + 1)) {
+        const size_t comma = text.find(',', at);
+        if (comma == std::string::npos) break;
+        const size_t begin = comma + 1;
         const size_t end = text.find_first_of(" '\"\n", begin);
         text.replace(begin, (end == std::string::npos ? text.size() : end) - begin, "...");
     }
@@ -260,6 +261,12 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
                                          reinterpret_cast<const char*>(bytes.data()), size, base);
     if (!ok && err.find("Failed to decode 'uri' for image[") != std::string::npos)
         throw Error("an image's data: URI cannot be decoded (" + one_line(err) + ")");
+    // tinygltf takes a data: URI that is not base64 of a media type it knows for a file name.
+    if (!ok && err.find("File not found : data:") != std::string::npos)
+        throw Error(
+            "a data: URI that is not base64 of application/octet-stream or "
+            "application/gltf-buffer (buffers), image/png or image/jpeg (images) (" +
+            one_line(err) + ")");
     if (!ok && err.find("Failed to decode 'uri'") != std::string::npos)
         throw Error("a buffer's data: URI does not decode to its byteLength (" + one_line(err) +
                     ")");

@@ -961,6 +961,8 @@ TEST(SceneGltfBadInput, IntegersOutOfRangeOrOfTheWrongType) {
     expect([](json& d) { d["scene"] = -5; }, "scene is -5, not an integer");
     expect([](json& d) { d["accessors"][0]["byteOffset"] = -12; },
            "accessors[0].byteOffset is -12");
+    expect([](json& d) { d["bufferViews"][0]["byteStride"] = 256; },
+           "bufferViews[0].byteStride is 256, not an integer in [4, 252]");
     expect([](json& d) { d["meshes"][0]["primitives"][0]["mode"] = "POINTS"; },
            "meshes[0].primitives[0].mode is a string");
     expect([](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 0.5; },
@@ -981,6 +983,20 @@ TEST(SceneGltfBadInput, IntegersOutOfRangeOrOfTheWrongType) {
     glb.replace(at, end - at, "0" + std::string(end - at - 1, ' '));
     TempDir dir;
     expect_error(dir.write("zero.glb", glb), "buffers[0].byteLength is 0, not an integer in [1, ");
+}
+
+// A data: URI that tinygltf cannot decode (not base64, or without a media type) is named as
+// such, without its payload; tinygltf calls it a missing file.
+TEST(SceneGltfBadInput, DataUriThatIsNotBase64) {
+    Gltf g = lit_triangle();
+    json doc = json::parse(g.text());
+    doc["buffers"][0]["uri"] = "data:application/octet-stream," + std::string(64, 'A');
+    TempDir dir;
+    const std::string message =
+        expect_error(dir.write("plain.gltf", doc.dump()), "a data: URI that is not base64");
+    EXPECT_EQ(message.find("AAAAAAAA"), std::string::npos) << "the URI's payload is quoted";
+    doc["buffers"][0]["uri"] = "data:;base64," + base64(g.bin());
+    expect_error(dir.write("bare.gltf", doc.dump()), "a data: URI that is not base64");
 }
 
 // Numbers finite as doubles but not as the floats they become are refused, not turned into
