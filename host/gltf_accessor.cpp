@@ -241,24 +241,27 @@ void apply_sparse(const tinygltf::Model& model, int index, const Layout& base, T
     }
 }
 
-// Reads accessor `index` into a vector of T, `components` per element, sparse applied.
-template <class T>
-std::vector<T> read(const tinygltf::Model& model, int index, int components,
+// Reads accessor `index` into a vector of E, each element `components` values of T (E is T or
+// a glm vector of `components` T), sparse applied: decoded in place, with no copy to convert.
+template <class T, class E = T>
+std::vector<E> read(const tinygltf::Model& model, int index, int components,
                     const std::string& what, MemoryBudget& budget) {
+    constexpr size_t per_element = sizeof(E) / sizeof(T);
+    static_assert(sizeof(E) == per_element * sizeof(T));
     const Layout base = layout(model, index, components, what);
     const std::string name = what + " (accessor " + std::to_string(index) + ")";
     // A zero-filled accessor (no bufferView) costs memory too: the budget decides first.
     budget.take(base.count, sizeof(T) * size_t(components), name);
-    std::vector<T> out(base.count * size_t(components));
-    decode(base, out.data());
+    std::vector<E> out(base.count * size_t(components) / per_element);
+    T* values = reinterpret_cast<T*>(out.data());
+    decode(base, values);
     if (model.accessors[size_t(index)].sparse.isSparse)
-        apply_sparse(model, index, base, out.data(), name, budget);
+        apply_sparse(model, index, base, values, name, budget);
     return out;
 }
 
 }  // namespace
 
-// Accounts for an allocation before it happens.
 std::string number_text(double value) {
     char text[32];
     std::snprintf(text, sizeof text, "%g", value);
@@ -272,6 +275,7 @@ float finite_float(double value, const std::string& what) {
     return float(value);
 }
 
+// Accounts for an allocation before it happens.
 void MemoryBudget::take(uint64_t count, uint64_t size, const std::string& what) {
     uint64_t bytes = 0, total = 0;
     if (!multiply(count, size, bytes) || !add(m_used, bytes, total) || total > m_limit)
@@ -299,10 +303,17 @@ std::span<const unsigned char> buffer_view(const tinygltf::Model& model, int ind
 }
 
 // Floats for vertex attributes.
-std::vector<float> read_floats(const tinygltf::Model& model, int index, int components,
-                               const std::string& what, MemoryBudget& budget) {
-    return read<float>(model, index, components, what, budget);
+template <class V>
+std::vector<V> read_vectors(const tinygltf::Model& model, int index, const std::string& what,
+                            MemoryBudget& budget) {
+    return read<float, V>(model, index, V::length(), what, budget);
 }
+template std::vector<glm::vec2> read_vectors(const tinygltf::Model&, int, const std::string&,
+                                             MemoryBudget&);
+template std::vector<glm::vec3> read_vectors(const tinygltf::Model&, int, const std::string&,
+                                             MemoryBudget&);
+template std::vector<glm::vec4> read_vectors(const tinygltf::Model&, int, const std::string&,
+                                             MemoryBudget&);
 
 // Unsigned integers for primitive indices.
 std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& what,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <tiny_gltf.h>
+#include <glm/glm.hpp>
 
 namespace vkskel::gltf {
 
@@ -41,10 +42,12 @@ std::span<const unsigned char> buffer_view(const tinygltf::Model& model, int ind
 // The element count of accessor `index` after checking that it exists.
 size_t accessor_count(const tinygltf::Model& model, int index, const std::string& what);
 
-// Reads accessor `index` as `components` floats per element (normalized integers are mapped to
-// [0, 1] or [-1, 1], other integers converted as they are), sparse substitution applied.
-std::vector<float> read_floats(const tinygltf::Model& model, int index, int components,
-                               const std::string& what, MemoryBudget& budget);
+// Reads accessor `index` as vectors V (glm::vec2, vec3 or vec4) of floats: normalized integers
+// are mapped to [0, 1] or [-1, 1], other integers converted as they are, sparse substitution
+// applied.
+template <class V>
+std::vector<V> read_vectors(const tinygltf::Model& model, int index, const std::string& what,
+                            MemoryBudget& budget);
 
 // Reads a SCALAR accessor of unsigned 8/16/32-bit integers (primitive indices).
 std::vector<uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& what,

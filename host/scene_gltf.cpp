@@ -483,14 +483,6 @@ struct SkipCounts {
     size_t morph_targets = 0;  // primitives whose targets are not applied
 };
 
-// Vertex attributes as glm vectors (the accessor reader returns flat floats).
-template <class V>
-std::vector<V> as_vectors(const std::vector<float>& flat) {
-    std::vector<V> out(flat.size() / V::length());
-    if (!out.empty()) std::memcpy(out.data(), flat.data(), out.size() * sizeof(V));
-    return out;
-}
-
 // The triangles of a list, strip or fan over `n` vertices (glTF spec, "Meshes" section).
 std::vector<uint32_t> triangle_corners(int mode, const std::vector<uint32_t>& v,
                                        const std::string& what, MemoryBudget& budget) {
@@ -538,23 +530,23 @@ std::vector<uint32_t> vertex_list(const tinygltf::Model& model, const tinygltf::
 }
 
 // Reads an optional per-vertex attribute, which must match the POSITION count.
-std::vector<float> optional_attribute(const tinygltf::Model& model, int accessor, int components,
-                                      size_t vertices, const std::string& what,
-                                      MemoryBudget& budget) {
+template <class V>
+std::vector<V> optional_attribute(const tinygltf::Model& model, int accessor, size_t vertices,
+                                  const std::string& what, MemoryBudget& budget) {
     if (accessor < 0) return {};
     if (gltf::accessor_count(model, accessor, what) != vertices)
         throw Error(what + " (accessor " + std::to_string(accessor) + ") has " +
                     std::to_string(model.accessors[size_t(accessor)].count) +
                     " elements but POSITION has " + std::to_string(vertices));
-    return gltf::read_floats(model, accessor, components, what, budget);
+    return gltf::read_vectors<V>(model, accessor, what, budget);
 }
 
 // A TEXCOORD_n attribute; non-finite coordinates become 0.
 std::vector<glm::vec2> uv_attribute(const tinygltf::Model& model, const tinygltf::Primitive& p,
                                     const char* name, size_t vertices, const std::string& what,
                                     MemoryBudget& budget) {
-    std::vector<glm::vec2> uvs = as_vectors<glm::vec2>(
-        optional_attribute(model, attribute(p, name), 2, vertices, what + " " + name, budget));
+    std::vector<glm::vec2> uvs = optional_attribute<glm::vec2>(model, attribute(p, name), vertices,
+                                                               what + " " + name, budget);
     for (glm::vec2& uv : uvs)
         if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
     return uvs;
@@ -564,8 +556,8 @@ std::vector<glm::vec2> uv_attribute(const tinygltf::Model& model, const tinygltf
 std::vector<glm::vec4> tangent_attribute(const tinygltf::Model& model, const tinygltf::Primitive& p,
                                          size_t vertices, const std::string& what,
                                          MemoryBudget& budget) {
-    std::vector<glm::vec4> tangents = as_vectors<glm::vec4>(
-        optional_attribute(model, attribute(p, "TANGENT"), 4, vertices, what + " TANGENT", budget));
+    std::vector<glm::vec4> tangents = optional_attribute<glm::vec4>(
+        model, attribute(p, "TANGENT"), vertices, what + " TANGENT", budget);
     for (glm::vec4& t : tangents) {
         const bool finite = std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.z);
         t = finite ? glm::vec4(glm::vec3(t), t.w < 0.0f ? -1.0f : 1.0f) : glm::vec4(0.0f);
@@ -655,16 +647,15 @@ std::optional<Primitive> decode_primitive(const tinygltf::Model& model,
     if (position < 0) return ++skipped.no_position, std::nullopt;
     Primitive out;
     out.material = p.material < 0 ? default_material : uint32_t(p.material);
-    out.positions =
-        as_vectors<glm::vec3>(gltf::read_floats(model, position, 3, what + " POSITION", budget));
+    out.positions = gltf::read_vectors<glm::vec3>(model, position, what + " POSITION", budget);
     const size_t vertices = out.positions.size();
     for (size_t i = 0; i < vertices; ++i)
         if (!std::isfinite(out.positions[i].x) || !std::isfinite(out.positions[i].y) ||
             !std::isfinite(out.positions[i].z))
             throw Error(what + " POSITION (accessor " + std::to_string(position) + ") vertex " +
                         std::to_string(i) + " is not finite");
-    out.normals = as_vectors<glm::vec3>(
-        optional_attribute(model, attribute(p, "NORMAL"), 3, vertices, what + " NORMAL", budget));
+    out.normals = optional_attribute<glm::vec3>(model, attribute(p, "NORMAL"), vertices,
+                                                what + " NORMAL", budget);
     out.uvs = uv_attribute(model, p, "TEXCOORD_0", vertices, what, budget);
     out.uvs1 = uv_attribute(model, p, "TEXCOORD_1", vertices, what, budget);
     out.corners =
