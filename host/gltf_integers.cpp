@@ -1,5 +1,6 @@
 #include "host/gltf_integers.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -99,8 +100,11 @@ const Range* range_at(const std::vector<Step>& path) {
         }
         if (match) return &rule.range;
     }
-    // A textureInfo of a material or of its extensions: "...Texture": {"index", "texCoord"}.
-    if (path.size() >= 4 && path[0].key == "materials" &&
+    // A textureInfo of a material or of its extensions: "...Texture": {"index", "texCoord"}
+    // (not inside extras, which are the application's).
+    const bool in_extras = std::any_of(path.begin(), path.end(),
+                                       [](const Step& step) { return step.key == "extras"; });
+    if (path.size() >= 4 && path[0].key == "materials" && !in_extras &&
         ends_with(path[path.size() - 2].key, "Texture") &&
         (path.back().key == "index" || path.back().key == "texCoord"))
         return &kReference;

@@ -983,6 +983,11 @@ TEST(SceneGltfBadInput, IntegersOutOfRangeOrOfTheWrongType) {
     glb.replace(at, end - at, "0" + std::string(end - at - 1, ' '));
     TempDir dir;
     expect_error(dir.write("zero.glb", glb), "buffers[0].byteLength is 0, not an integer in [1, ");
+    // The application's extras are its own.
+    Gltf extras = lit_triangle({{"extras", {{"mesh", "any"}}}});
+    extras.doc()["materials"][0]["extras"] = {{"myTexture", {{"index", "any"}}}};
+    Warnings w;
+    EXPECT_EQ(load(extras, w).triangle_count(), 1u);
 }
 
 // A data: URI that tinygltf cannot decode (not base64, or without a media type) is named as
