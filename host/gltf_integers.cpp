@@ -178,7 +178,20 @@ private:
         if (range && !(v >= range->min && v <= range->max))
             throw Error(path_text(m_path) + " is " + number_text(v) + ", not an integer in [" +
                         number_text(range->min) + ", " + number_text(range->max) + "]");
+        // tinygltf keeps the integers of extension objects as int: 2^32 would be read as 0.
+        if (in_extension() && !(v >= -2147483648.0 && v <= 2147483647.0))
+            throw Error(path_text(m_path) + " is the integer " + number_text(v) +
+                        ", beyond the 32 bits kept in extensions (write it as " + number_text(v) +
+                        ".0)");
         return true;
+    }
+    bool in_extension() const {
+        bool inside = false;
+        for (const Step& step : m_path) {
+            if (step.key == "extras") return false;
+            inside = inside || step.key == "extensions";
+        }
+        return inside;
     }
     bool not_a_number(const char* what) {
         next_value();
@@ -191,6 +204,7 @@ private:
         return true;
     }
     static std::string number_text(double v) {
+        if (v >= 18446744073709551615.0) return "2^64 - 1";
         char text[32];
         std::snprintf(text, sizeof text, "%.17g", v);
         return text;

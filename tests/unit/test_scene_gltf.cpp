@@ -983,8 +983,16 @@ TEST(SceneGltfBadInput, IntegersOutOfRangeOrOfTheWrongType) {
     glb.replace(at, end - at, "0" + std::string(end - at - 1, ' '));
     TempDir dir;
     expect_error(dir.write("zero.glb", glb), "buffers[0].byteLength is 0, not an integer in [1, ");
+    // tinygltf keeps integers in extensions as int: 2^32 would be an emissiveStrength of 0.
+    expect(
+        [](json& d) {
+            d["materials"][0]["extensions"]["KHR_materials_emissive_strength"] = {
+                {"emissiveStrength", uint64_t(1) << 32}};
+        },
+        "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength is the integer "
+        "4294967296, beyond the 32 bits kept in extensions");
     // The application's extras are its own.
-    Gltf extras = lit_triangle({{"extras", {{"mesh", "any"}}}});
+    Gltf extras = lit_triangle({{"extras", {{"mesh", "any"}, {"big", uint64_t(1) << 40}}}});
     extras.doc()["materials"][0]["extras"] = {{"myTexture", {{"index", "any"}}}};
     Warnings w;
     EXPECT_EQ(load(extras, w).triangle_count(), 1u);
