@@ -12,7 +12,7 @@ function(vkskel_module name)
 endfunction()
 
 # Scene loading (tinygltf) -> vkskel::Scene.
-vkskel_module(vkskel_scene scene_gltf.cpp gltf_accessor.cpp gltf_images.cpp gltf_integers.cpp
+vkskel_module(vkskel_scene scene_gltf.cpp gltf_accessor.cpp gltf_images.cpp gltf_numbers.cpp
               gltf_materials.cpp gltf_textures.cpp scene_tangents.cpp scene.cpp)
 target_link_libraries(vkskel_scene PRIVATE TinyGLTF::TinyGLTF stb nlohmann_json::nlohmann_json)
 

@@ -1,8 +1,6 @@
 #include "host/gltf_accessor.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -261,19 +259,6 @@ std::vector<E> read(const tinygltf::Model& model, int index, int components,
 }
 
 }  // namespace
-
-std::string number_text(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
-
-float finite_float(double value, const std::string& what) {
-    if (!std::isfinite(value)) throw Error(what + " is not a finite number");
-    if (std::abs(value) > double(std::numeric_limits<float>::max()))
-        throw Error(what + " " + number_text(value) + " is beyond the 32-bit float range");
-    return float(value);
-}
 
 // Accounts for an allocation before it happens.
 void MemoryBudget::take(uint64_t count, uint64_t size, const std::string& what) {

@@ -28,13 +28,6 @@ private:
     uint64_t m_used = 0;
 };
 
-// A number as the file's reader would write it (%g: 1e+39, not 40 digits).
-std::string number_text(double value);
-
-// A number from the file as a float: throws Error (`what` is ... ) unless it is finite and
-// within the float range (1e39 is a finite double but an infinite float).
-float finite_float(double value, const std::string& what);
-
 // The bytes of bufferView `index` after checking that it exists and lies inside its buffer.
 std::span<const unsigned char> buffer_view(const tinygltf::Model& model, int index,
                                            const std::string& what);

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "host/error.h"
-#include "host/gltf_accessor.h"
+#include "host/gltf_numbers.h"
 
 namespace vkskel::gltf {
 namespace {

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "host/error.h"
-#include "host/gltf_accessor.h"
+#include "host/gltf_numbers.h"
 
 namespace vkskel::gltf {
 namespace {

@@ -24,7 +24,7 @@
 
 #include "host/gltf_accessor.h"
 #include "host/gltf_images.h"
-#include "host/gltf_integers.h"
+#include "host/gltf_numbers.h"
 #include "host/gltf_materials.h"
 #include "host/gltf_textures.h"
 #include "host/scene_tangents.h"

@@ -1,8 +1,11 @@
-#include "host/gltf_integers.h"
+#include "host/gltf_numbers.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
-#include <string>
+#include <cstdio>
+#include <limits>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -12,19 +15,22 @@
 namespace vkskel::gltf {
 namespace {
 
-// What an integer property may hold.
+// What an integer property may hold, and how messages write it.
 struct Range {
     double min, max;
+    const char* text;
 };
-constexpr Range kReference{0, 2147483647.0};  // indices, enums: tinygltf's int
+constexpr Range kReference{0, 2147483647.0, "[0, 2147483647]"};  // indices, enums: tinygltf's int
 // Offsets, lengths, counts: tinygltf's size_t (their products are bounds-checked later).
-constexpr Range kSize{0, 18446744073709551615.0};
-constexpr Range kByteLength{1, 18446744073709551615.0};
-constexpr Range kStride{4, 252};  // and a multiple of 4, which tinygltf checks
+constexpr Range kSize{0, 18446744073709551615.0, "[0, 2^64 - 1]"};
+constexpr Range kByteLength{1, 18446744073709551615.0, "[1, 2^64 - 1]"};
+constexpr Range kStride{4, 252, "[4, 252]"};  // and a multiple of 4, which tinygltf checks
+// What tinygltf keeps of an integer inside an extension object.
+constexpr Range kExtensionInteger{-2147483648.0, 2147483647.0, "[-2^31, 2^31 - 1]"};
 
 // A path pattern: object keys, "#" for any array element, "*" for any object key.
 struct Rule {
-    std::vector<const char*> pattern;
+    std::vector<std::string_view> pattern;
     Range range;
 };
 
@@ -76,38 +82,37 @@ const std::vector<Rule>& rules() {
     return all;
 }
 
-// One step of the path to the current value: an object key, or an array index.
+// One step of the path to the current value: an object key, or an array element.
 struct Step {
-    std::string key;  // empty for an array element
-    size_t index = 0;
+    bool element = false;
+    std::string key;
+    size_t index = 0;  // of an element; it moves on as the array's values come
 };
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() &&
-           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+bool matches(std::string_view pattern, const Step& step) {
+    return pattern == "#" ? step.element : !step.element && (pattern == "*" || pattern == step.key);
+}
+
+bool inside(const std::vector<Step>& path, std::string_view key) {
+    return std::any_of(path.begin(), path.end(),
+                       [&](const Step& step) { return !step.element && step.key == key; });
 }
 
 // The range that the property at `path` must be an integer in, or null when it is free.
 const Range* range_at(const std::vector<Step>& path) {
     for (const Rule& rule : rules()) {
-        if (rule.pattern.size() != path.size()) continue;
-        bool match = true;
-        for (size_t i = 0; i < path.size() && match; ++i) {
-            const std::string p = rule.pattern[i];
-            match = p == "#"   ? path[i].key.empty()
-                    : p == "*" ? !path[i].key.empty()
-                               : p == path[i].key;
-        }
-        if (match) return &rule.range;
+        if (rule.pattern.size() == path.size() &&
+            std::equal(rule.pattern.begin(), rule.pattern.end(), path.begin(), matches))
+            return &rule.range;
     }
     // A textureInfo of a material or of its extensions: "...Texture": {"index", "texCoord"}
     // (not inside extras, which are the application's).
-    const bool in_extras = std::any_of(path.begin(), path.end(),
-                                       [](const Step& step) { return step.key == "extras"; });
-    if (path.size() >= 4 && path[0].key == "materials" && !in_extras &&
-        ends_with(path[path.size() - 2].key, "Texture") &&
+    if (path.size() >= 4 && path[0].key == "materials" && !inside(path, "extras") &&
+        path[path.size() - 2].key.ends_with("Texture") &&
         (path.back().key == "index" || path.back().key == "texCoord"))
         return &kReference;
+    // Any other integer in an extension object, which tinygltf keeps as int.
+    if (inside(path, "extensions") && !inside(path, "extras")) return &kExtensionInteger;
     return nullptr;
 }
 
@@ -115,7 +120,7 @@ const Range* range_at(const std::vector<Step>& path) {
 std::string path_text(const std::vector<Step>& path) {
     std::string text;
     for (const Step& step : path) {
-        if (step.key.empty())
+        if (step.element)
             text += "[" + std::to_string(step.index) + "]";
         else
             text += (text.empty() ? "" : ".") + step.key;
@@ -124,12 +129,17 @@ std::string path_text(const std::vector<Step>& path) {
 }
 
 // Follows the path through the document's events and checks each value that a rule names.
+// Other values in extension objects are free; only their integers must fit 32 bits.
 class IntegerChecker : public nlohmann::json_sax<nlohmann::json> {
 public:
     bool null() override { return not_a_number("null"); }
     bool boolean(bool) override { return not_a_number("a boolean"); }
-    bool number_integer(number_integer_t v) override { return number(double(v)); }
-    bool number_unsigned(number_unsigned_t v) override { return number(double(v)); }
+    bool number_integer(number_integer_t v) override {
+        return number(double(v), std::to_string(v));
+    }
+    bool number_unsigned(number_unsigned_t v) override {
+        return number(double(v), std::to_string(v));
+    }
     // tinygltf drops integers written as 0.0 or 1e2, so they are refused too.
     bool number_float(number_float_t, const string_t& text) override {
         return not_a_number(text.c_str());
@@ -139,80 +149,51 @@ public:
     bool start_object(std::size_t) override {
         not_a_number("an object");
         m_path.push_back({});
-        m_in_object.push_back(true);
         return true;
     }
     bool key(string_t& k) override {
-        m_path.back() = {k.empty() ? std::string(1, '\0') : k, 0};
+        m_path.back().key = k;
         return true;
     }
     bool end_object() override { return close(); }
     bool start_array(std::size_t) override {
         not_a_number("an array");
-        m_path.push_back({"", 0});
-        m_in_object.push_back(false);
-        m_first.push_back(true);
+        // The first value moves the index on to 0.
+        m_path.push_back({true, {}, std::numeric_limits<size_t>::max()});
         return true;
     }
-    bool end_array() override {
-        m_first.pop_back();
-        return close();
-    }
+    bool end_array() override { return close(); }
     bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
         return false;  // tinygltf reports malformed JSON in its own words
     }
 
 private:
-    // Array elements are counted as they come: the path's last index moves on per value.
     void next_value() {
-        if (!m_in_object.empty() && !m_in_object.back()) {
-            if (m_first.back())
-                m_first.back() = false;
-            else
-                ++m_path.back().index;
-        }
+        if (!m_path.empty() && m_path.back().element) ++m_path.back().index;
     }
-    bool number(double v) {
+    bool number(double v, const std::string& text) {
         next_value();
         const Range* range = range_at(m_path);
+        if (range == &kExtensionInteger && !(v >= range->min && v <= range->max))
+            throw Error(path_text(m_path) + " is the integer " + text +
+                        ", beyond the 32 bits kept in extensions (write it as " + text + ".0)");
         if (range && !(v >= range->min && v <= range->max))
-            throw Error(path_text(m_path) + " is " + number_text(v) + ", not an integer in [" +
-                        number_text(range->min) + ", " + number_text(range->max) + "]");
-        // tinygltf keeps the integers of extension objects as int: 2^32 would be read as 0.
-        if (in_extension() && !(v >= -2147483648.0 && v <= 2147483647.0))
-            throw Error(path_text(m_path) + " is the integer " + number_text(v) +
-                        ", beyond the 32 bits kept in extensions (write it as " + number_text(v) +
-                        ".0)");
+            throw Error(path_text(m_path) + " is " + text + ", not an integer in " + range->text);
         return true;
-    }
-    bool in_extension() const {
-        bool inside = false;
-        for (const Step& step : m_path) {
-            if (step.key == "extras") return false;
-            inside = inside || step.key == "extensions";
-        }
-        return inside;
     }
     bool not_a_number(const char* what) {
         next_value();
-        if (range_at(m_path)) throw Error(path_text(m_path) + " is " + what + ", not an integer");
+        const Range* range = range_at(m_path);
+        if (range && range != &kExtensionInteger)
+            throw Error(path_text(m_path) + " is " + what + ", not an integer");
         return true;
     }
     bool close() {
         m_path.pop_back();
-        m_in_object.pop_back();
         return true;
-    }
-    static std::string number_text(double v) {
-        if (v >= 18446744073709551615.0) return "2^64 - 1";
-        char text[32];
-        std::snprintf(text, sizeof text, "%.17g", v);
-        return text;
     }
 
     std::vector<Step> m_path;
-    std::vector<bool> m_in_object;
-    std::vector<bool> m_first;
 };
 
 }  // namespace
@@ -221,6 +202,19 @@ void check_integers(const char* json, size_t size) {
     IntegerChecker checker;
     nlohmann::json::sax_parse(json, json + size, &checker, nlohmann::json::input_format_t::json,
                               false);
+}
+
+std::string number_text(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+float finite_float(double value, const std::string& what) {
+    if (!std::isfinite(value)) throw Error(what + " is not a finite number");
+    if (std::abs(value) > double(std::numeric_limits<float>::max()))
+        throw Error(what + " " + number_text(value) + " is beyond the 32-bit float range");
+    return float(value);
 }
 
 }  // namespace vkskel::gltf
