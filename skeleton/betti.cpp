@@ -13,7 +13,7 @@ int64_t euler_characteristic(const CellGrid& grid, WorkerPool& pool) {
 int64_t connected_components(const CellGrid& grid) {
     // Flood fill over present vertices through present edges (every cell holds a vertex).
     const glm::ivec3 k = grid.khalimsky_dims();
-    const int64_t edge_step[3] = {grid.stride(0), grid.stride(1), grid.stride(2)};
+    const CellNeighbours& vertex = grid.neighbours_of_type(0);  // its cofaces: the edges
     std::vector<uint8_t> seen(grid.cell_count(), 0);
     std::vector<uint32_t> stack;
     int64_t components = 0;
@@ -28,12 +28,11 @@ int64_t connected_components(const CellGrid& grid) {
                 while (!stack.empty()) {
                     const uint32_t v = stack.back();
                     stack.pop_back();
-                    for (int64_t s : edge_step) {
-                        for (int64_t o : {s, -s}) {
-                            if (!grid.present(static_cast<uint32_t>(v + o))) continue;
-                            const uint32_t w = static_cast<uint32_t>(v + 2 * o);
-                            if (!seen[w]) seen[w] = 1, stack.push_back(w);
-                        }
+                    for (int e = 0; e < vertex.coface_count; ++e) {
+                        if (!grid.present(static_cast<uint32_t>(v + vertex.cofaces[e]))) continue;
+                        const uint32_t w = static_cast<uint32_t>(
+                            v + vertex.coface_sign[e] * grid.block_stride(vertex.coface_axis[e]));
+                        if (!seen[w]) seen[w] = 1, stack.push_back(w);
                     }
                 }
             }
@@ -46,10 +45,8 @@ int64_t complement_components(const CellGrid& grid) {
     // Cubes at odd coordinates -1 .. 2n+1 (the padding ring is the outside), flood filled
     // through absent squares; an absent edge or vertex always has absent squares around it.
     const glm::ivec3 n = grid.voxel_dims() + 2;  // cubes per axis, padding included
-    auto cube_cell = [&](glm::ivec3 c) {
-        return static_cast<uint32_t>((2 * c.x) + grid.stride(1) * (2 * c.y) +
-                                     grid.stride(2) * (2 * c.z));
-    };
+    auto cube_cell = [&](glm::ivec3 c) { return grid.index(2 * c - 1); };
+    const CellNeighbours& cube = grid.neighbours_of_type(7);  // its faces: -x, +x, -y, ...
     auto cube_id = [&](glm::ivec3 c) {
         return static_cast<size_t>(c.x) +
                static_cast<size_t>(n.x) *
@@ -74,8 +71,8 @@ int64_t complement_components(const CellGrid& grid) {
                             glm::ivec3 d = c;
                             d[axis] += sign;
                             if (d[axis] < 0 || d[axis] >= n[axis] || seen[cube_id(d)]) continue;
-                            const uint32_t square =
-                                static_cast<uint32_t>(cube_cell(c) + sign * grid.stride(axis));
+                            const uint32_t square = static_cast<uint32_t>(
+                                cube_cell(c) + cube.faces[2 * axis + (sign > 0)]);
                             if (grid.present(square) || grid.present(cube_cell(d))) continue;
                             seen[cube_id(d)] = 1;
                             stack.push_back(d);

@@ -17,6 +17,7 @@
 //                                                    iteration k (may repeat for one h)
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -115,27 +116,30 @@ private:
             return;
         }
         const uint8_t* state = m_grid.data();
-        m_grid.for_each_cell_of_dimension(m_pool, 2, [&](int thread, uint32_t i, glm::ivec3 k) {
+        m_grid.for_each_cell_of_dimension(m_pool, 2, [&](int thread, uint32_t i, glm::ivec3) {
             const uint8_t s = state[i];
             if (!(s & cell::present)) return;
             // A square's two cofaces lie along its one even axis.
-            const int64_t o = m_grid.stride(!(k.x & 1) ? 0 : !(k.y & 1) ? 1 : 2);
-            const bool lo = state[i - o] & cell::present, hi = state[i + o] & cell::present;
-            if (lo != hi) m_next[thread].push_back({i, static_cast<uint32_t>(hi ? i + o : i - o)});
+            const CellNeighbours& square = m_grid.neighbours_of(i);
+            const uint32_t lo = static_cast<uint32_t>(i + square.cofaces[0]),
+                           hi = static_cast<uint32_t>(i + square.cofaces[1]);
+            const bool lo_present = state[lo] & cell::present,
+                       hi_present = state[hi] & cell::present;
+            if (lo_present != hi_present) m_next[thread].push_back({i, hi_present ? hi : lo});
         });
     }
 
     void push_next(int thread, uint32_t g, int slot) {
-        const CellNeighbours& table = m_grid.neighbours(m_grid.load(g));
+        const CellNeighbours& table = m_grid.neighbours_of(g);
         m_next[thread].push_back({g, static_cast<uint32_t>(g + table.cofaces[slot])});
     }
 
-    // The step of a pair from the index delta f - g and dim f.
+    // The step of a pair: its axis is the coordinate odd in f and even in g, and f lies after
+    // g in the grid exactly when c_f > c_g along it.
     int step_of_pair(const FreePair& p) const {
-        const int64_t delta = static_cast<int64_t>(p.f) - static_cast<int64_t>(p.g);
-        const int64_t size = delta < 0 ? -delta : delta;
-        const int axis = size == m_grid.stride(0) ? 0 : (size == m_grid.stride(1) ? 1 : 2);
-        return step_index(axis, delta > 0 ? 1 : 0, m_grid.dimension(p.f));
+        const int axis =
+            std::countr_zero(static_cast<unsigned>(CellGrid::type(p.f) ^ CellGrid::type(p.g)));
+        return step_index(axis, p.f > p.g ? 1 : 0, CellGrid::dimension(p.f));
     }
 
     // The iteration's free pairs: a candidate pair is still free when both its cells are
@@ -193,7 +197,7 @@ private:
     bool in_l(uint32_t f) const {
         const uint8_t s = m_grid.load(f);
         if (s & cell::border) return true;
-        const CellNeighbours& table = m_grid.neighbours(s);
+        const CellNeighbours& table = m_grid.neighbours_of(f);
         for (int n = 0; n < table.star_count; ++n) {
             if (m_grid.load(static_cast<uint32_t>(f + table.star[n])) & cell::border) return true;
         }
@@ -277,13 +281,13 @@ private:
     template <int D>
     void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread, bool concurrent) {
         constexpr int faces = 2 * D, cofaces = 2 * (4 - D);
-        const CellNeighbours& table = m_grid.neighbours(m_grid.load(cell_index));
+        const CellNeighbours& table = m_grid.neighbours_of(cell_index);
 #pragma GCC unroll 6
         for (int n = 0; n < faces; ++n) {
             const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
             const uint8_t s = m_grid.load(h);
             if (!(s & cell::present)) continue;
-            const CellNeighbours& h_table = m_grid.neighbours(s);
+            const CellNeighbours& h_table = m_grid.neighbours_of(h);
             // Count the present cofaces without branches (the loop is unrolled: a constant
             // count of loads beats early exits that the branch predictor cannot guess).
             int count = 0, slot = 0;

@@ -10,22 +10,29 @@ namespace vkskel::skeleton {
 CellGrid::CellGrid(glm::ivec3 voxel_dims)
     : CellGrid(voxel_dims, nullptr, *std::make_unique<WorkerPool>(1)) {}
 
+uint64_t CellGrid::cell_count(glm::ivec3 voxel_dims) {
+    const glm::u64vec3 blocks = glm::u64vec3(voxel_dims) + uint64_t{2};
+    return 8 * blocks.x * blocks.y * blocks.z;
+}
+
 CellGrid::CellGrid(glm::ivec3 voxel_dims, const uint8_t* void_mask, WorkerPool& pool)
-    : m_voxel_dims(voxel_dims) {
-    const glm::ivec3 p = padded_dims(), k = khalimsky_dims();
-    m_stride = {1, p.x, static_cast<int64_t>(p.x) * p.y};
-    m_cells = static_cast<size_t>(m_stride[2]) * static_cast<size_t>(p.z);
+    : m_voxel_dims(voxel_dims), m_blocks(voxel_dims + 2) {
+    const glm::ivec3 k = khalimsky_dims();
+    m_block_stride = {8, 8 * int64_t{m_blocks.x}, 8 * int64_t{m_blocks.x} * m_blocks.y};
+    m_cells = cell_count(voxel_dims);
     m_state.reset(new uint8_t[m_cells]);
     build_tables();
-    // The padding planes, rows and cells are 0: absent, with no type bits.
-    const size_t plane = static_cast<size_t>(m_stride[2]);
-    std::memset(m_state.get(), 0, plane);
-    std::memset(m_state.get() + (m_cells - plane), 0, plane);
-    pool.for_chunks(static_cast<size_t>(k.z), 2, [&](int, size_t begin, size_t end) {
+    // Plane by plane of blocks: zeroed (the padding stays so: absent), then its two planes of
+    // cells written where they lie in the grid.
+    const size_t block_plane = static_cast<size_t>(m_block_stride[2]);
+    pool.for_chunks(static_cast<size_t>(m_blocks.z), 2, [&](int, size_t begin, size_t end) {
         std::vector<uint8_t> row_or(static_cast<size_t>(voxel_dims.x));
-        for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
-            std::memset(m_state.get() + plane * static_cast<size_t>(c + 1), 0, plane);
-            for (int b = 0; b < k.y; ++b) fill_row(b, c, void_mask, row_or);
+        for (size_t z = begin; z < end; ++z) {
+            std::memset(m_state.get() + block_plane * z, 0, block_plane);
+            for (int c = 2 * static_cast<int>(z) - 2; c < 2 * static_cast<int>(z); ++c) {
+                if (c < 0 || c >= k.z) continue;
+                for (int b = 0; b < k.y; ++b) fill_row(b, c, void_mask, row_or);
+            }
         }
     });
 }
@@ -45,35 +52,40 @@ void CellGrid::fill_row(int b, int c, const uint8_t* void_mask, std::vector<uint
             for (int x = 0; x < n.x; ++x) row_or[x] |= voxels[x];
         }
     }
-    // Each cell: its type bits, and present when a void voxel touches it: cell 2x + 1 lies in
-    // voxel x, cell 2x between voxels x - 1 and x.
-    uint8_t* row = m_state.get() + index({0, b, c});
-    const uint8_t even = static_cast<uint8_t>(((b & 1) << 1 | (c & 1) << 2) << cell::type_shift);
-    const uint8_t odd = static_cast<uint8_t>(even | 1 << cell::type_shift);
-    uint8_t before = 0;  // row_or[x - 1]
+    // Each cell: present when a void voxel touches it: cell 2x + 1 lies in voxel x, cell 2x
+    // between voxels x - 1 and x.
+    uint8_t* row = m_state.get() + index({0, b, c});  // cell 2x at row[8x], 2x + 1 after it
+    uint8_t before = 0;                               // row_or[x - 1]
     for (int x = 0; x < n.x; ++x) {
         const uint8_t here = row_or[x] ? cell::present : 0;
-        row[2 * x] = static_cast<uint8_t>(even | before | here);
-        row[2 * x + 1] = static_cast<uint8_t>(odd | here);
+        row[8 * x] = static_cast<uint8_t>(before | here);
+        row[8 * x + 1] = here;
         before = here;
     }
-    row[2 * n.x] = static_cast<uint8_t>(even | before);
+    row[8 * n.x] = before;
 }
 
 void CellGrid::build_tables() {
     for (int type = 0; type < 8; ++type) {
         CellNeighbours& n = m_tables[type];
+        // Offsets from a cell of this type to the cell d away (the same for every such cell).
+        const glm::ivec3 cell(2 + (type & 1), 2 + ((type >> 1) & 1), 2 + ((type >> 2) & 1));
+        auto offset = [&](glm::ivec3 d) {
+            return static_cast<int64_t>(index(cell + d)) - static_cast<int64_t>(index(cell));
+        };
         n.dimension = cell::dimension_of_type(type);
         // Faces: move an odd coordinate by ±1; cofaces: move an even one.
         for (int axis = 0; axis < 3; ++axis) {
             const bool odd = (type >> axis) & 1;
             for (int sign : {-1, 1}) {
+                glm::ivec3 d(0);
+                d[axis] = sign;
                 if (odd) {
-                    n.faces[n.face_count++] = sign * m_stride[axis];
+                    n.faces[n.face_count++] = offset(d);
                 } else {
                     n.coface_axis[n.coface_count] = static_cast<uint8_t>(axis);
                     n.coface_sign[n.coface_count] = static_cast<int8_t>(sign);
-                    n.cofaces[n.coface_count++] = sign * m_stride[axis];
+                    n.cofaces[n.coface_count++] = offset(d);
                 }
             }
         }
@@ -85,9 +97,7 @@ void CellGrid::build_tables() {
                     bool ok = dx || dy || dz;
                     for (int axis = 0; axis < 3; ++axis)
                         ok = ok && (d[axis] == 0 || !((type >> axis) & 1));
-                    if (ok)
-                        n.star[n.star_count++] =
-                            dx * m_stride[0] + dy * m_stride[1] + dz * m_stride[2];
+                    if (ok) n.star[n.star_count++] = offset({dx, dy, dz});
                 }
             }
         }
@@ -103,7 +113,8 @@ CellGrid CellGrid::clone() const {
     CellGrid copy;
     copy.m_voxel_dims = m_voxel_dims;
     copy.m_cells = m_cells;
-    copy.m_stride = m_stride;
+    copy.m_blocks = m_blocks;
+    copy.m_block_stride = m_block_stride;
     copy.m_tables = m_tables;
     copy.m_state.reset(new uint8_t[m_cells]);
     std::memcpy(copy.m_state.get(), m_state.get(), m_cells);
@@ -111,17 +122,19 @@ CellGrid CellGrid::clone() const {
 }
 
 glm::ivec3 CellGrid::coords(uint32_t index) const {
-    const int64_t i = index;
-    const int64_t z = i / m_stride[2], rest = i % m_stride[2];
-    return {static_cast<int>(rest % m_stride[1]) - 1, static_cast<int>(rest / m_stride[1]) - 1,
-            static_cast<int>(z) - 1};
+    const int type = static_cast<int>(index & 7);
+    const uint32_t block = index >> 3, plane = static_cast<uint32_t>(m_blocks.x * m_blocks.y);
+    const glm::ivec3 b(static_cast<int>(block % plane % static_cast<uint32_t>(m_blocks.x)),
+                       static_cast<int>(block % plane / static_cast<uint32_t>(m_blocks.x)),
+                       static_cast<int>(block / plane));
+    return 2 * b + glm::ivec3(type & 1, (type >> 1) & 1, (type >> 2) & 1) - 2;
 }
 
 std::array<uint64_t, 4> CellGrid::count_by_dimension(WorkerPool& pool) const {
     PerThread<std::array<uint64_t, 4>> partial(static_cast<size_t>(pool.size()), {0, 0, 0, 0});
     for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3) {
         const uint8_t s = m_state[i];
-        if (s & cell::present) ++partial[thread][cell::dimension_of_type(cell::type(s))];
+        if (s & cell::present) ++partial[thread][dimension(i)];
     });
     std::array<uint64_t, 4> total{0, 0, 0, 0};
     for (size_t t = 0; t < partial.size(); ++t)
@@ -135,8 +148,7 @@ std::vector<uint8_t> CellGrid::presence_raw() const {
     size_t out = 0;
     for (int c = 0; c < k.z; ++c) {
         for (int b = 0; b < k.y; ++b) {
-            const uint8_t* row = m_state.get() + index({0, b, c});
-            for (int a = 0; a < k.x; ++a) raw[out++] = row[a] & cell::present;
+            for (int a = 0; a < k.x; ++a) raw[out++] = m_state[index({a, b, c})] & cell::present;
         }
     }
     return raw;

@@ -1,9 +1,15 @@
 #pragma once
 // The cubical complex Φ(void)⁻ in Khalimsky coordinates: a (2nx+1)(2ny+1)(2nz+1) grid of cells,
 // a cell's dimension being the number of its odd coordinates; voxel (i,j,k) is the cube
-// (2i+1, 2j+1, 2k+1). One byte per cell holds its state and its type (which coordinates are
-// odd). The grid is padded with one layer of absent cells on every side, so neighbour offsets
-// never need a bounds check.
+// (2i+1, 2j+1, 2k+1). One byte per cell holds its state bits. The grid is padded with absent
+// cells on every side, so neighbour offsets never need a bounds check.
+//
+// Cells are stored in blocks of 2×2×2, one block per voxel with its lower faces, blocks x
+// fastest. A cell's place in its block is its type (which coordinates are odd): the low three
+// bits of its index. The offset from a cell to a neighbour depends on the type alone, as in a
+// plain x-fastest layout, but half of a cell's y and z neighbours share its block, so the
+// collapse, which reads neighbours along every axis, touches fewer cache lines; and the type
+// needs no load, so a cell's neighbours can be read before its own state has arrived.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -23,11 +29,7 @@ inline constexpr uint8_t present = 1;  // the face is in X
 inline constexpr uint8_t protect = 2;  // the face is in W: never removed
 inline constexpr uint8_t border = 4;   // the face is in Border(X) of the current iteration
 inline constexpr uint8_t queued = 8;   // the collapse found the face newly free (pushed once)
-inline constexpr int type_shift = 4;   // bits 4..6: x, y, z coordinate odd
-inline constexpr uint8_t type_mask = 7 << type_shift;
-inline int type(uint8_t state) {
-    return (state >> type_shift) & 7;
-}
+// A type: bit 0, 1, 2 set when the x, y, z coordinate is odd.
 inline int dimension_of_type(int type) {
     return (type & 1) + ((type >> 1) & 1) + ((type >> 2) & 1);
 }
@@ -61,13 +63,20 @@ public:
 
     glm::ivec3 voxel_dims() const { return m_voxel_dims; }
     glm::ivec3 khalimsky_dims() const { return 2 * m_voxel_dims + 1; }
-    glm::ivec3 padded_dims() const { return 2 * m_voxel_dims + 3; }
     size_t cell_count() const { return m_cells; }  // padded
-    int64_t stride(int axis) const { return m_stride[axis]; }
+    // The cells of a grid of the given voxel dimensions, padding included.
+    static uint64_t cell_count(glm::ivec3 voxel_dims);
+    // The index offset between two cells two apart along an axis (whatever their type).
+    int64_t block_stride(int axis) const { return m_block_stride[axis]; }
 
-    // Index of the cell at Khalimsky coordinates k (0 <= k < khalimsky_dims()).
+    // Index of the cell at Khalimsky coordinates k (-2 <= k <= khalimsky_dims(): the padding
+    // too). Padded coordinates p = k + 2 have the parity of k.
     uint32_t index(glm::ivec3 k) const {
-        return static_cast<uint32_t>((k.x + 1) + m_stride[1] * (k.y + 1) + m_stride[2] * (k.z + 1));
+        const glm::ivec3 p = k + 2;
+        const int type = (p.x & 1) | (p.y & 1) << 1 | (p.z & 1) << 2;
+        return static_cast<uint32_t>(m_block_stride[0] * (p.x >> 1) +
+                                     m_block_stride[1] * (p.y >> 1) +
+                                     m_block_stride[2] * (p.z >> 1) + type);
     }
     // Khalimsky coordinates of a cell (a division; not for inner loops).
     glm::ivec3 coords(uint32_t index) const;
@@ -81,12 +90,14 @@ public:
     }
     bool present(uint32_t i) const { return load(i) & cell::present; }
     uint8_t load(uint32_t i) const { return atomic(i).load(std::memory_order_relaxed); }
-    int dimension(uint32_t i) const { return cell::dimension_of_type(cell::type(load(i))); }
-    const CellNeighbours& neighbours(uint8_t state) const { return m_tables[cell::type(state)]; }
+    static int type(uint32_t i) { return static_cast<int>(i & 7); }
+    static int dimension(uint32_t i) { return cell::dimension_of_type(type(i)); }
+    const CellNeighbours& neighbours_of(uint32_t i) const { return m_tables[type(i)]; }
+    const CellNeighbours& neighbours_of_type(int type) const { return m_tables[type]; }
 
     // Number of present proper cofaces of cell i; *unique gets the table slot of the last one.
     int present_cofaces(uint32_t i, int* unique) const {
-        const CellNeighbours& n = neighbours(load(i));
+        const CellNeighbours& n = neighbours_of(i);
         int count = 0;
         for (int s = 0; s < n.coface_count; ++s) {
             if (load(static_cast<uint32_t>(i + n.cofaces[s])) & cell::present) ++count, *unique = s;
@@ -102,7 +113,8 @@ public:
     void clear_bits(uint8_t bits, WorkerPool& pool);
 
     // Calls fn(index, khalimsky coords) for every cell of the unpadded grid, plane by plane
-    // (z planes split among the pool's threads; fn gets the thread too).
+    // (z planes split among the pool's threads; fn gets the thread too). Along x, an even cell
+    // is followed by the odd one of its block, an odd one by the even one of the next block.
     template <class Fn>
     void for_each_cell(WorkerPool& pool, Fn&& fn) const {
         const glm::ivec3 k = khalimsky_dims();
@@ -110,7 +122,8 @@ public:
             for (int c = static_cast<int>(begin); c < static_cast<int>(end); ++c) {
                 for (int b = 0; b < k.y; ++b) {
                     uint32_t i = index({0, b, c});
-                    for (int a = 0; a < k.x; ++a, ++i) fn(thread, i, glm::ivec3(a, b, c));
+                    for (int a = 0; a < k.x; i += (a & 1) ? 7 : 1, ++a)
+                        fn(thread, i, glm::ivec3(a, b, c));
                 }
             }
         });
@@ -127,15 +140,15 @@ public:
                     const int first = dimension - (b & 1) - (c & 1);  // x odd (1) or even (0)
                     if (first != 0 && first != 1) continue;
                     uint32_t i = index({first, b, c});
-                    for (int a = first; a < k.x; a += 2, i += 2) fn(thread, i, glm::ivec3(a, b, c));
+                    for (int a = first; a < k.x; a += 2, i += 8) fn(thread, i, glm::ivec3(a, b, c));
                 }
             }
         });
     }
 
 private:
-    // Every cell written: type bits, and present where a voxel of void_mask (null: none) is
-    // void and touches it; the padding is 0.
+    // Every cell written: present where a voxel of void_mask (null: none) is void and touches
+    // it; the padding is 0.
     CellGrid(glm::ivec3 voxel_dims, const uint8_t* void_mask, WorkerPool& pool);
     // Row (b, c) of the unpadded grid; row_or: scratch of voxel_dims.x bytes.
     void fill_row(int b, int c, const uint8_t* void_mask, std::vector<uint8_t>& row_or);
@@ -143,7 +156,8 @@ private:
 
     glm::ivec3 m_voxel_dims{0};
     size_t m_cells = 0;
-    std::array<int64_t, 3> m_stride{};
+    glm::ivec3 m_blocks{0};                   // blocks per axis, padding included
+    std::array<int64_t, 3> m_block_stride{};  // 8 cells per block
     std::unique_ptr<uint8_t[]> m_state;
     std::array<CellNeighbours, 8> m_tables{};
 };

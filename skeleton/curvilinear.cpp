@@ -11,13 +11,13 @@ namespace {
 void protect_edge(CellGrid& grid, uint32_t edge) {
     uint8_t* state = grid.data();
     state[edge] |= cell::protect;
-    const CellNeighbours& table = grid.neighbours(state[edge]);
+    const CellNeighbours& table = grid.neighbours_of(edge);
     for (int n = 0; n < table.face_count; ++n) state[edge + table.faces[n]] |= cell::protect;
 }
 
 // The largest lifespan among the squares of X around edge e (at most 4).
 int max_square_lifespan(const CellGrid& grid, const DeathMap& dates, uint32_t edge) {
-    const CellNeighbours& table = grid.neighbours(grid.state(edge));
+    const CellNeighbours& table = grid.neighbours_of(edge);
     int best = 0;
     for (int n = 0; n < table.coface_count; ++n) {
         const uint32_t square = static_cast<uint32_t>(edge + table.cofaces[n]);
@@ -121,9 +121,9 @@ std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
     grid.for_each_cell_of_dimension(pool, 1, [&](int thread, uint32_t i, glm::ivec3 k) {
         if (dates.in_x(i) && keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
     });
-    // Threads own increasing z ranges: the concatenation is sorted.
     std::vector<uint32_t> edges;
     gather_lists(kept, edges);
+    std::sort(edges.begin(), edges.end());  // visited by plane, not in index order
     return edges;
 }
 

@@ -36,10 +36,7 @@ void restore_from_dates(CellGrid& grid, const DeathMap& dates, uint32_t iteratio
     const uint16_t* death = dates.data();
     // Present: dies after those iterations (k_never is above any count; not in X is 0).
     pool.for_chunks(grid.cell_count(), 1 << 20, [&](int, size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) {
-            const uint8_t keep = state[i] & cell::type_mask;
-            state[i] = death[i] > iterations ? (keep | cell::present) : keep;
-        }
+        for (size_t i = begin; i < end; ++i) state[i] = death[i] > iterations ? cell::present : 0;
     });
 }
 

@@ -23,7 +23,7 @@ public:
     bool in_x(uint32_t cell) const { return m_death[cell] != k_not_in_x; }
     // The latest death among the cofaces of cell (k_never when one is never removed).
     uint16_t birth(const CellGrid& grid, uint32_t cell) const {
-        const CellNeighbours& table = grid.neighbours(grid.state(cell));
+        const CellNeighbours& table = grid.neighbours_of(cell);
         uint16_t latest = 0;
         for (int n = 0; n < table.coface_count; ++n) {
             const uint16_t d = m_death[cell + table.cofaces[n]];
@@ -66,7 +66,7 @@ private:
 DeathMap compute_dates(CellGrid& grid, WorkerPool& pool);
 
 // Puts grid in the state of the unconstrained run after `iterations` of its iterations (0: X
-// itself): a cell is present when it dies later. Every other bit is cleared but the type.
+// itself): a cell is present when it dies later. Every other bit is cleared.
 void restore_from_dates(CellGrid& grid, const DeathMap& dates, uint32_t iterations,
                         WorkerPool& pool);
 

@@ -8,7 +8,7 @@ namespace vkskel::skeleton {
 
 namespace {
 
-// The present vertices, edges and squares of a thin complex, each sorted by index.
+// The present vertices, edges and squares of a thin complex; the vertices sorted by index.
 struct PresentCells {
     std::vector<uint32_t> by_dimension[3];
 };
@@ -16,12 +16,12 @@ struct PresentCells {
 PresentCells collect_cells(const CellGrid& thin, WorkerPool& pool) {
     PerThread<PresentCells> partial(static_cast<size_t>(pool.size()));
     thin.for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3) {
-        const uint8_t s = thin.state(i);
-        if (!(s & cell::present)) return;
-        const int d = cell::dimension_of_type(cell::type(s));
+        if (!(thin.state(i) & cell::present)) return;
+        const int d = CellGrid::dimension(i);
         if (d < 3) partial[thread].by_dimension[d].push_back(i);
     });
-    // Threads own increasing z ranges, so concatenation keeps the order.
+    // Threads own increasing z ranges, and vertices, in the even planes only, come in the
+    // order of their blocks: concatenation keeps them sorted.
     PresentCells all;
     for (int d = 0; d < 3; ++d) {
         for (size_t t = 0; t < partial.size(); ++t) {
@@ -37,7 +37,7 @@ std::vector<uint32_t> square_corners(const CellGrid& thin, const std::vector<uin
     std::vector<uint32_t> corners;
     corners.reserve(squares.size() * 4);
     for (uint32_t square : squares) {
-        const CellNeighbours& table = thin.neighbours(thin.state(square));
+        const CellNeighbours& table = thin.neighbours_of(square);
         // faces[0..1] and faces[2..3] are the ± moves along the two odd axes.
         for (int a = 0; a < 2; ++a) {
             for (int b = 2; b < 4; ++b)
@@ -91,7 +91,7 @@ SkeletonGraph build_graph(const CellGrid& thin, const VoxelGrid& grid,
     }
     // Edges: present 1-faces whose two vertices are nodes.
     for (uint32_t e : cells.by_dimension[1]) {
-        const CellNeighbours& table = thin.neighbours(thin.state(e));
+        const CellNeighbours& table = thin.neighbours_of(e);
         const int32_t a = find_node(node_cells, static_cast<uint32_t>(e + table.faces[0]));
         const int32_t b = find_node(node_cells, static_cast<uint32_t>(e + table.faces[1]));
         if (a >= 0 && b >= 0) graph.edges.push_back({a, b});

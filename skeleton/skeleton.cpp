@@ -153,13 +153,12 @@ uint64_t estimate_memory(glm::ivec3 dims) {
     // node grid, BFS queue. Per cell: state byte, death date, flood-fill marks, work lists.
     const glm::u64vec3 d(dims);
     const uint64_t voxels = d.x * d.y * d.z;
-    const uint64_t cells = (2 * d.x + 3) * (2 * d.y + 3) * (2 * d.z + 3);
+    const uint64_t cells = CellGrid::cell_count(dims);
     return voxels * 24 + cells * 9 / 2;
 }
 
 void check_memory(glm::ivec3 dims, uint64_t limit) {
-    const glm::u64vec3 d(dims);
-    const uint64_t cells = (2 * d.x + 3) * (2 * d.y + 3) * (2 * d.z + 3);
+    const uint64_t cells = CellGrid::cell_count(dims);
     if (cells >= (uint64_t{1} << 32)) {
         throw SkeletonError(SkeletonError::Kind::too_large,
                             "a " + dims_text(dims) + " voxel grid has " + std::to_string(cells) +

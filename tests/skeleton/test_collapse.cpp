@@ -43,7 +43,7 @@ public:
         ASSERT_EQ(m_grid.dimension(f), m_grid.dimension(g) + 1);
         int slot = -1;
         ASSERT_EQ(m_grid.present_cofaces(g, &slot), 1) << "g is not free";
-        ASSERT_EQ(g + m_grid.neighbours(m_grid.state(g)).cofaces[slot], f);
+        ASSERT_EQ(g + m_grid.neighbours_of(g).cofaces[slot], f);
         const glm::ivec3 v = cf - cg;
         const int axis = v.x ? 0 : (v.y ? 1 : 2);
         const int step = step_index(axis, v[axis] > 0 ? 1 : 0, m_grid.dimension(f));
@@ -77,7 +77,7 @@ void protect_random_edges(CellGrid& grid, unsigned seed, float p) {
     grid.for_each_cell(*std::make_unique<WorkerPool>(1), [&](int, uint32_t i, glm::ivec3) {
         if (!grid.present(i) || grid.dimension(i) != 1 || !coin(random)) return;
         grid.data()[i] |= cell::protect;
-        const CellNeighbours& n = grid.neighbours(grid.state(i));
+        const CellNeighbours& n = grid.neighbours_of(i);
         for (int f = 0; f < n.face_count; ++f) grid.data()[i + n.faces[f]] |= cell::protect;
     });
 }

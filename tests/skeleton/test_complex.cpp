@@ -1,6 +1,9 @@
 // The Khalimsky grid Φ(void)⁻ and the Betti numbers of cubical complexes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "skeleton/betti.h"
 #include "skeleton/complex.h"
 #include "volumes.h"
@@ -52,16 +55,73 @@ TEST(Complex, CellsArePresentExactlyWhenAVoxelAroundThemIsVoid) {
 TEST(Complex, NeighbourTablesMatchTheDefinitions) {
     const CellGrid grid({3, 3, 3});
     const uint32_t edge = grid.index({2, 3, 2});  // odd y: an edge along y
-    const CellNeighbours& n = grid.neighbours(grid.state(edge));
+    const CellNeighbours& n = grid.neighbours_of(edge);
     EXPECT_EQ(n.dimension, 1);
     EXPECT_EQ(n.face_count, 2);
     EXPECT_EQ(n.coface_count, 4);
     EXPECT_EQ(n.star_count, 8);  // 4 squares and 4 cubes
     EXPECT_EQ(edge + n.faces[0], grid.index({2, 2, 2}));
     EXPECT_EQ(edge + n.faces[1], grid.index({2, 4, 2}));
-    const CellNeighbours& vertex = grid.neighbours(grid.state(grid.index({2, 2, 2})));
+    const CellNeighbours& vertex = grid.neighbours_of(grid.index({2, 2, 2}));
     EXPECT_EQ(vertex.coface_count, 6);
     EXPECT_EQ(vertex.star_count, 26);
+}
+
+// The block layout's promise: every cell, padding included, has its own index, and the
+// table offsets of its type lead to the neighbours it names, whatever the cell's place.
+TEST(Complex, NeighbourOffsetsDependOnTheTypeAlone) {
+    const CellGrid grid(glm::ivec3(3, 4, 5));
+    const glm::ivec3 k = grid.khalimsky_dims();
+    std::vector<int> indexed(grid.cell_count(), 0);
+    for (int c = -2; c <= k.z; ++c) {
+        for (int b = -2; b <= k.y; ++b) {
+            for (int a = -2; a <= k.x; ++a) {
+                const uint32_t i = grid.index({a, b, c});
+                ASSERT_LT(i, grid.cell_count());
+                ASSERT_EQ(grid.coords(i), glm::ivec3(a, b, c));
+                ++indexed[i];
+            }
+        }
+    }
+    for (int n : indexed) ASSERT_EQ(n, 1);
+    // Inside the grid, every face, coface and star cell through the tables, and two steps.
+    for (int c = 0; c < k.z; ++c) {
+        for (int b = 0; b < k.y; ++b) {
+            for (int a = 0; a < k.x; ++a) {
+                const glm::ivec3 here(a, b, c);
+                const uint32_t i = grid.index(here);
+                const int type = (a & 1) | (b & 1) << 1 | (c & 1) << 2;
+                const CellNeighbours& n = grid.neighbours_of_type(type);
+                // A face: one odd coordinate moved by one; a coface: one even one; a star
+                // cell: any even ones.
+                auto moved_axes = [&](int64_t offset) {
+                    const glm::ivec3 d = grid.coords(static_cast<uint32_t>(i + offset)) - here;
+                    EXPECT_LE(std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}), 1);
+                    return (d.x != 0) | (d.y != 0) << 1 | (d.z != 0) << 2;
+                };
+                for (int f = 0; f < n.face_count; ++f) {
+                    const int axes = moved_axes(n.faces[f]);
+                    ASSERT_TRUE(axes == 1 || axes == 2 || axes == 4);
+                    ASSERT_EQ(axes & type, axes);
+                }
+                for (int f = 0; f < n.coface_count; ++f) {
+                    glm::ivec3 d(0);
+                    d[n.coface_axis[f]] = n.coface_sign[f];
+                    ASSERT_EQ(i + n.cofaces[f], grid.index(here + d));
+                }
+                for (int f = 0; f < n.star_count; ++f) {
+                    const int axes = moved_axes(n.star[f]);
+                    ASSERT_NE(axes, 0);
+                    ASSERT_EQ(axes & type, 0);
+                }
+                for (int axis = 0; axis < 3; ++axis) {
+                    glm::ivec3 d(0);
+                    d[axis] = 2;
+                    ASSERT_EQ(grid.index(here + d), i + grid.block_stride(axis));
+                }
+            }
+        }
+    }
 }
 
 TEST(Complex, CellsOfOneDimensionAreVisitedOnceEach) {

@@ -97,7 +97,7 @@ TEST(Curvilinear, WStaysWhole) {
     thin_to_curves(p.grid, p.dates, edges, pool);
     for (uint32_t e : edges) {
         ASSERT_TRUE(p.grid.present(e));
-        const CellNeighbours& n = p.grid.neighbours(p.grid.state(e));
+        const CellNeighbours& n = p.grid.neighbours_of(e);
         for (int f = 0; f < n.face_count; ++f)
             ASSERT_TRUE(p.grid.present(static_cast<uint32_t>(e + n.faces[f])));
     }
