@@ -276,8 +276,9 @@ private:
         if constexpr (D > 1) visit_faces<D - 1>(p.g, step, k, thread, concurrent);
     }
 
-    // The faces h of a removed cell of dimension D (2D of them, each with 2(4 - D) cofaces):
-    // a face left with one coface is a new candidate pair, with none a new facet.
+    // The faces h of a removed cell of dimension D (2D of them, each with 2(4 - D) cofaces, one
+    // of them the removed cell): a face left with one coface is a new candidate pair, with none
+    // a new facet.
     template <int D>
     void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread, bool concurrent) {
         constexpr int faces = 2 * D, cofaces = 2 * (4 - D);
@@ -288,14 +289,16 @@ private:
             const uint8_t s = m_grid.load(h);
             if (!(s & cell::present)) continue;
             const CellNeighbours& h_table = m_grid.neighbours_of(h);
-            // Count the present cofaces without branches (the loop is unrolled: a constant
-            // count of loads beats early exits that the branch predictor cannot guess).
+            // Count the present cofaces but the removed cell without branches (the loop is
+            // unrolled: a constant count of loads beats early exits that the branch predictor
+            // cannot guess); slot: the last one's slot in h's table.
             int count = 0, slot = 0;
-#pragma GCC unroll 6
-            for (int c = 0; c < cofaces; ++c) {
-                const int present =
-                    m_grid.load(static_cast<uint32_t>(h + h_table.cofaces[c])) & cell::present;
-                count += present, slot = present ? c : slot;
+#pragma GCC unroll 5
+            for (int c = 0; c < cofaces - 1; ++c) {
+                const uint32_t coface =
+                    static_cast<uint32_t>(cell_index + table.face_siblings[n][c]);
+                const int present = m_grid.load(coface) & cell::present;
+                count += present, slot = present ? table.face_sibling_slots[n][c] : slot;
             }
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || !try_queue(h, concurrent)) continue;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <vector>
 
 #include "skeleton/betti.h"
 #include "skeleton/complex.h"
@@ -103,6 +104,18 @@ TEST(Complex, NeighbourOffsetsDependOnTheTypeAlone) {
                     const int axes = moved_axes(n.faces[f]);
                     ASSERT_TRUE(axes == 1 || axes == 2 || axes == 4);
                     ASSERT_EQ(axes & type, axes);
+                    // The face's other cofaces: each slot of the face's table but this cell's.
+                    const uint32_t h = static_cast<uint32_t>(i + n.faces[f]);
+                    const CellNeighbours& face = grid.neighbours_of(h);
+                    std::vector<int> slots;
+                    for (int c = 0; c + 1 < face.coface_count; ++c) {
+                        const int slot = n.face_sibling_slots[f][c];
+                        ASSERT_EQ(i + n.face_siblings[f][c], h + face.cofaces[slot]);
+                        ASSERT_NE(h + face.cofaces[slot], i);
+                        slots.push_back(slot);
+                    }
+                    std::sort(slots.begin(), slots.end());
+                    ASSERT_EQ(std::unique(slots.begin(), slots.end()), slots.end());
                 }
                 for (int f = 0; f < n.coface_count; ++f) {
                     glm::ivec3 d(0);
