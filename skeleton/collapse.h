@@ -108,10 +108,9 @@ private:
     // looked at.
     void seed_candidates() {
         if (!m_pure) {
-            m_grid.for_each_cell(m_pool, [&](int thread, uint32_t i, glm::ivec3) {
+            m_grid.for_each_present(m_pool, [&](int thread, uint32_t i) {
                 int slot;
-                if ((m_grid.state(i) & cell::present) && m_grid.present_cofaces(i, &slot) == 1)
-                    push_next(thread, i, slot);
+                if (m_grid.present_cofaces(i, &slot) == 1) push_next(thread, i, slot);
             });
             return;
         }

@@ -69,9 +69,9 @@ void CellGrid::build_tables() {
     for (int type = 0; type < 8; ++type) {
         CellNeighbours& n = m_tables[type];
         // Offsets from a cell of this type to the cell d away (the same for every such cell).
-        const glm::ivec3 cell(2 + (type & 1), 2 + ((type >> 1) & 1), 2 + ((type >> 2) & 1));
+        const glm::ivec3 at(2 + (type & 1), 2 + ((type >> 1) & 1), 2 + ((type >> 2) & 1));
         auto offset = [&](glm::ivec3 d) {
-            return static_cast<int64_t>(index(cell + d)) - static_cast<int64_t>(index(cell));
+            return static_cast<int64_t>(index(at + d)) - static_cast<int64_t>(index(at));
         };
         n.dimension = cell::dimension_of_type(type);
         // Faces: move an odd coordinate by ±1; cofaces: move an even one.
@@ -149,10 +149,7 @@ glm::ivec3 CellGrid::coords(uint32_t index) const {
 
 std::array<uint64_t, 4> CellGrid::count_by_dimension(WorkerPool& pool) const {
     PerThread<std::array<uint64_t, 4>> partial(static_cast<size_t>(pool.size()), {0, 0, 0, 0});
-    for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3) {
-        const uint8_t s = m_state[i];
-        if (s & cell::present) ++partial[thread][dimension(i)];
-    });
+    for_each_present(pool, [&](int thread, uint32_t i) { ++partial[thread][dimension(i)]; });
     std::array<uint64_t, 4> total{0, 0, 0, 0};
     for (size_t t = 0; t < partial.size(); ++t)
         for (int d = 0; d < 4; ++d) total[d] += partial[t][d];

@@ -12,7 +12,9 @@
 // needs no load, so a cell's neighbours can be read before its own state has arrived.
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -129,6 +131,23 @@ public:
                     for (int a = 0; a < k.x; i += (a & 1) ? 7 : 1, ++a)
                         fn(thread, i, glm::ivec3(a, b, c));
                 }
+            }
+        });
+    }
+
+    // Calls fn(thread, index) for every present cell, padding included (it is absent), in index
+    // order: a block's eight state bytes are read as one word, and a block with no present cell
+    // costs one test. The threads take consecutive ranges of blocks.
+    template <class Fn>
+    void for_each_present(WorkerPool& pool, Fn&& fn) const {
+        static_assert(std::endian::native == std::endian::little, "byte k is bits 8k..8k+7");
+        constexpr uint64_t present_bits = 0x0101010101010101ull * cell::present;
+        pool.for_chunks(m_cells / 8, 1 << 12, [&](int thread, size_t begin, size_t end) {
+            for (size_t block = begin; block < end; ++block) {
+                uint64_t bytes;
+                std::memcpy(&bytes, m_state.get() + 8 * block, 8);
+                for (uint64_t present = bytes & present_bits; present; present &= present - 1)
+                    fn(thread, static_cast<uint32_t>(8 * block + std::countr_zero(present) / 8));
             }
         });
     }

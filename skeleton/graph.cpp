@@ -8,20 +8,18 @@ namespace vkskel::skeleton {
 
 namespace {
 
-// The present vertices, edges and squares of a thin complex; the vertices sorted by index.
+// The present vertices, edges and squares of a thin complex, each sorted by index.
 struct PresentCells {
     std::vector<uint32_t> by_dimension[3];
 };
 
 PresentCells collect_cells(const CellGrid& thin, WorkerPool& pool) {
     PerThread<PresentCells> partial(static_cast<size_t>(pool.size()));
-    thin.for_each_cell(pool, [&](int thread, uint32_t i, glm::ivec3) {
-        if (!(thin.state(i) & cell::present)) return;
+    thin.for_each_present(pool, [&](int thread, uint32_t i) {
         const int d = CellGrid::dimension(i);
         if (d < 3) partial[thread].by_dimension[d].push_back(i);
     });
-    // Threads own increasing z ranges, and vertices, in the even planes only, come in the
-    // order of their blocks: concatenation keeps them sorted.
+    // Threads own increasing ranges of blocks, so concatenation keeps the order.
     PresentCells all;
     for (int d = 0; d < 3; ++d) {
         for (size_t t = 0; t < partial.size(); ++t) {

@@ -155,6 +155,19 @@ TEST(Complex, CellsOfOneDimensionAreVisitedOnceEach) {
     }
 }
 
+TEST(Complex, PresentCellsAreVisitedOnceEachInIndexOrder) {
+    WorkerPool pool(2);
+    const CellGrid grid = complex_of(testing::random_voxels({9, 7, 6}, 5, 0.3f), pool);
+    PerThread<std::vector<uint32_t>> seen(2);
+    grid.for_each_present(pool, [&](int thread, uint32_t i) { seen[thread].push_back(i); });
+    std::vector<uint32_t> visited, present;
+    gather_lists(seen, visited);
+    for (uint32_t i = 0; i < grid.cell_count(); ++i)
+        if (grid.present(i)) present.push_back(i);
+    EXPECT_GT(present.size(), 100u);
+    EXPECT_EQ(visited, present);
+}
+
 TEST(Betti, OfTheSyntheticVolumes) {
     WorkerPool pool(2);
     for (const Volume& v :
