@@ -16,16 +16,17 @@ uint64_t CellGrid::cell_count(glm::ivec3 voxel_dims) {
 }
 
 CellGrid::CellGrid(glm::ivec3 voxel_dims, const uint8_t* void_mask, WorkerPool& pool)
-    : m_voxel_dims(voxel_dims), m_blocks(voxel_dims + 2) {
+    : m_voxel_dims(voxel_dims) {
     const glm::ivec3 k = khalimsky_dims();
-    m_block_stride = {8, 8 * int64_t{m_blocks.x}, 8 * int64_t{m_blocks.x} * m_blocks.y};
+    const glm::ivec3 n = blocks();
+    m_block_stride = {8, 8 * int64_t{n.x}, 8 * int64_t{n.x} * n.y};
     m_cells = cell_count(voxel_dims);
     m_state.reset(new uint8_t[m_cells]);
     build_tables();
     // Plane by plane of blocks: zeroed (the padding stays so: absent), then its two planes of
     // cells written where they lie in the grid.
     const size_t block_plane = static_cast<size_t>(m_block_stride[2]);
-    pool.for_chunks(static_cast<size_t>(m_blocks.z), 2, [&](int, size_t begin, size_t end) {
+    pool.for_chunks(static_cast<size_t>(n.z), 2, [&](int, size_t begin, size_t end) {
         std::vector<uint8_t> row_or(static_cast<size_t>(voxel_dims.x));
         for (size_t z = begin; z < end; ++z) {
             std::memset(m_state.get() + block_plane * z, 0, block_plane);
@@ -130,7 +131,6 @@ CellGrid CellGrid::clone() const {
     CellGrid copy;
     copy.m_voxel_dims = m_voxel_dims;
     copy.m_cells = m_cells;
-    copy.m_blocks = m_blocks;
     copy.m_block_stride = m_block_stride;
     copy.m_tables = m_tables;
     copy.m_state.reset(new uint8_t[m_cells]);
@@ -140,9 +140,10 @@ CellGrid CellGrid::clone() const {
 
 glm::ivec3 CellGrid::coords(uint32_t index) const {
     const int type = static_cast<int>(index & 7);
-    const uint32_t block = index >> 3, plane = static_cast<uint32_t>(m_blocks.x * m_blocks.y);
-    const glm::ivec3 b(static_cast<int>(block % plane % static_cast<uint32_t>(m_blocks.x)),
-                       static_cast<int>(block % plane / static_cast<uint32_t>(m_blocks.x)),
+    const glm::ivec3 n = blocks();
+    const uint32_t block = index >> 3, row = static_cast<uint32_t>(n.x),
+                   plane = static_cast<uint32_t>(n.x * n.y);
+    const glm::ivec3 b(static_cast<int>(block % plane % row), static_cast<int>(block % plane / row),
                        static_cast<int>(block / plane));
     return 2 * b + glm::ivec3(type & 1, (type >> 1) & 1, (type >> 2) & 1) - 2;
 }

@@ -176,10 +176,10 @@ private:
     // Row (b, c) of the unpadded grid; row_or: scratch of voxel_dims.x bytes.
     void fill_row(int b, int c, const uint8_t* void_mask, std::vector<uint8_t>& row_or);
     void build_tables();
+    glm::ivec3 blocks() const { return m_voxel_dims + 2; }  // per axis, padding included
 
     glm::ivec3 m_voxel_dims{0};
     size_t m_cells = 0;
-    glm::ivec3 m_blocks{0};                   // blocks per axis, padding included
     std::array<int64_t, 3> m_block_stride{};  // 8 cells per block
     std::unique_ptr<uint8_t[]> m_state;
     std::array<CellNeighbours, 8> m_tables{};
