@@ -131,7 +131,7 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
     }
     {
         StageTimer timer(r.stats, &StageSeconds::node_grid);
-        r.node_grid = build_node_grid(r.grid, r.void_mask, r.graph);
+        r.node_grid = build_node_grid(r.grid, r.void_mask, r.graph, pool);
     }
     r.stats.seconds.skeleton =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -

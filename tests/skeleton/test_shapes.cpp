@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "skeleton/node_grid.h"
 #include "skeleton/skeleton.h"
 #include "volumes.h"
 
@@ -173,13 +174,38 @@ TEST(Shapes, NodeGridGivesTheNearestNodeOfSmallestIndex) {
 }
 
 TEST(Shapes, NodeGridDoesNotDependOnTheThreads) {
-    const Volume v = testing::random_blobs(40, 5, 14);
+    // Large enough for BFS levels that the threads share.
+    const Volume v = testing::random_blobs(96, 5, 30);
     Options one, three;
     one.threads = 1, three.threads = 3;
     const Result a = build_skeleton_from_void(v.grid, v.void_mask, one);
     const Result b = build_skeleton_from_void(v.grid, v.void_mask, three);
     ASSERT_EQ(a.graph.nodes.size(), b.graph.nodes.size());
     EXPECT_EQ(a.node_grid, b.node_grid);
+}
+
+// A void voxel joined to the rest by an edge or a corner only takes the node of the nearest
+// reached voxel next to it, and passes it on to voxels joined to it alone.
+TEST(Shapes, NodeGridReachesVoxelsJoinedByAnEdgeFromTheNearestReachedVoxel) {
+    // An x line of voxels 1..6 at y = z = 2; p joins it by an edge, q joins p by a corner.
+    const glm::ivec3 p(5, 3, 3), q(4, 4, 4);
+    const Volume v =
+        testing::make_volume("pockets", {9, 6, 6}, {-1, -1, -1}, [&](int x, int y, int z) {
+            const glm::ivec3 c(x, y, z);
+            return (y == 2 && z == 2 && x <= 6) || c == p || c == q;
+        });
+    // Node 0 seeds voxels 1 and 2 of the line, node 1 voxel 6. Voxel 4 is 2 steps from both
+    // (node 0 then), voxel 5 is 1 step from node 1; p is next to voxels 4, 5 and 6.
+    SkeletonGraph graph;
+    graph.nodes.resize(2);
+    graph.nodes[0].vertex = {4, 6, 6};
+    graph.nodes[1].vertex = {14, 6, 6};
+    WorkerPool pool(1);
+    const auto labels = build_node_grid(v.grid, v.void_mask, graph, pool);
+    const std::vector<int32_t> line = {-1, 0, 0, 0, 0, 1, 1, -1};
+    for (int x = 0; x < 8; ++x) EXPECT_EQ(labels[v.grid.index(x, 2, 2)], line[x]) << x;
+    EXPECT_EQ(labels[v.grid.index(p)], 1);
+    EXPECT_EQ(labels[v.grid.index(q)], 1);
 }
 
 TEST(Shapes, NodeAtReadsTheNodeGrid) {
