@@ -108,11 +108,12 @@ bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps&
     // Edges that never die (tunnel loops, cavity surfaces) always qualify; edges never seen as
     // a facet (lifespan 0) never do, and need no decenterness.
     if (death == k_never) return true;
-    const int birth = dates.birth(grid, edge);
+    const int birth = dates.birth<1>(grid, edge);
     const int lifespan = death - birth;
     if (lifespan == 0) return false;
     const int threshold = rule == Loc1Rule::birth ? birth : max_square_lifespan(grid, dates, edge);
-    return lifespan > maps.decenter(k) + threshold;
+    // The decenterness is never negative: an edge short of the threshold fails without it.
+    return lifespan > threshold && lifespan > maps.decenter(k) + threshold;
 }
 
 std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,

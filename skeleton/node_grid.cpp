@@ -143,6 +143,7 @@ BfsOrder spread(PaddedLabels& labels, const std::vector<Joiner>& joiners,
                 const std::vector<int64_t>& offsets, WorkerPool& pool) {
     PerThread<std::vector<uint32_t>> next(static_cast<size_t>(pool.size()));
     BfsOrder order;
+    order.voxels.reserve(labels.void_voxels());
     size_t joined = 0;
     auto join = [&](size_t level) {
         for (; joined < joiners.size() && joiners[joined].level == level; ++joined)
