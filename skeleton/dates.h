@@ -30,32 +30,18 @@ public:
     }
     // The same for a cell of known dimension: its 2 (3 - Dimension) cofaces, unrolled.
     template <int Dimension>
-    uint16_t birth(const CellGrid& grid, uint32_t cell) const {
-        const CellNeighbours& table = grid.neighbours_of(cell);
-        uint16_t latest = 0;
-#pragma GCC unroll 6
-        for (int n = 0; n < 2 * (3 - Dimension); ++n) latest = later(latest, cell, table, n);
-        return latest;
-    }
+    uint16_t birth(const CellGrid& grid, uint32_t cell) const;
     // Death - Birth, or k_never when the cell is never removed.
     uint16_t lifespan(const CellGrid& grid, uint32_t cell) const {
         const uint16_t d = death(cell);
         return d == k_never ? k_never : static_cast<uint16_t>(d - birth(grid, cell));
     }
 
-    uint16_t* data() {
-        return m_death.data();
-    }
-    const uint16_t* data() const {
-        return m_death.data();
-    }
-    void set(uint32_t cell, uint16_t date) {
-        m_death[cell] = date;
-    }
+    uint16_t* data() { return m_death.data(); }
+    const uint16_t* data() const { return m_death.data(); }
+    void set(uint32_t cell, uint16_t date) { m_death[cell] = date; }
     uint32_t iterations = 0;  // iterations of the unconstrained run
-    void release() {
-        m_death.reset();
-    }
+    void release() { m_death.reset(); }
 
 private:
     // The later of `latest` and the death of coface n of cell.
@@ -66,6 +52,15 @@ private:
 
     Buffer<uint16_t> m_death;
 };
+
+template <int Dimension>
+uint16_t DeathMap::birth(const CellGrid& grid, uint32_t cell) const {
+    const CellNeighbours& table = grid.neighbours_of(cell);
+    uint16_t latest = 0;
+#pragma GCC unroll 6
+    for (int n = 0; n < 2 * (3 - Dimension); ++n) latest = later(latest, cell, table, n);
+    return latest;
+}
 
 // The policy of the unconstrained run: records each removed pair's date.
 class DatesPolicy {
