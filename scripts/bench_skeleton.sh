@@ -2,7 +2,8 @@
 # The skeleton section of the benchmark: seconds per stage on the synthetic volumes at 64³,
 # 128³ and 256³ (vkskel_bench_skeleton), peak memory, nodes and edges, and scikit-image's 3D
 # thinning on the same void volumes as a yardstick (in a venv of its own under the build
-# directory; skipped with a note when Python or pip is not there).
+# directory; skipped with a note when Python or pip is not there). The opening function Ω is
+# probed inside LOC₁ at the edges that need it, so its time is in that column.
 #   scripts/bench_skeleton.sh [BUILD_DIR] [SIZES...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -42,7 +43,7 @@ PY
 
 echo "threads: $threads; seconds are wall clock (cpu in brackets: all threads); the machine may be shared"
 printf "%-8s %-12s %9s | %6s %6s %6s %6s %6s %6s %6s %6s | %13s %9s %6s %6s | %s\n" \
-  volume grid void vox complex dates D+Omega LOC1 thin graph nodegrid "skeleton(cpu)" peak_MiB nodes edges "skimage wall(cpu) voxels"
+  volume grid void vox complex dates D LOC1+Om thin graph nodegrid "skeleton(cpu)" peak_MiB nodes edges "skimage wall(cpu) voxels"
 declare -A total
 for n in $sizes; do
   for v in $volumes; do

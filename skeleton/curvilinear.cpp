@@ -1,6 +1,8 @@
 #include "skeleton/curvilinear.h"
 
 #include <algorithm>
+#include <climits>
+#include <optional>
 #include <vector>
 
 namespace vkskel::skeleton {
@@ -100,30 +102,67 @@ private:
     std::vector<std::vector<uint32_t>> m_schedule;
 };
 
-}  // namespace
+constexpr int k_always = INT32_MAX;
 
-bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
-                uint32_t edge, glm::ivec3 k, Loc1Rule rule) {
+// The lifespan part of the LOC₁ test of an edge of X: k_always for an edge that never dies
+// (tunnel loops, cavity surfaces: kept), else Lifespan - threshold; the edge is kept when its
+// decenterness is below that, so never when it is not positive (an edge never seen as a facet
+// has lifespan 0), and the decenterness is asked only of the others.
+int lifespan_margin(const CellGrid& grid, const DeathMap& dates, uint32_t edge, Loc1Rule rule) {
     const uint16_t death = dates.death(edge);
-    // Edges that never die (tunnel loops, cavity surfaces) always qualify; edges never seen as
-    // a facet (lifespan 0) never do, and need no decenterness.
-    if (death == k_never) return true;
+    if (death == k_never) return k_always;
     const int birth = dates.birth<1>(grid, edge);
     const int lifespan = death - birth;
-    if (lifespan == 0) return false;
-    const int threshold = rule == Loc1Rule::birth ? birth : max_square_lifespan(grid, dates, edge);
-    // The decenterness is never negative: an edge short of the threshold fails without it.
-    return lifespan > threshold && lifespan > maps.decenter(k) + threshold;
+    if (lifespan == 0) return 0;
+    return lifespan - (rule == Loc1Rule::birth ? birth : max_square_lifespan(grid, dates, edge));
 }
 
+// An edge kept when its decenterness is below margin (> 0).
+struct Candidate {
+    uint32_t edge;
+    glm::ivec3 k;
+    int margin;
+};
+
+// Appends to edges the candidates whose decenterness Ω̃ - D̃ is below their margin: by maps' Ω
+// when it has one, else by probes while their budget lasts, and by Ω computed then for the rest.
+void keep_centred(const std::vector<Candidate>& candidates, const DistanceMaps& maps,
+                  size_t probe_budget, std::vector<uint32_t>& edges) {
+    const std::vector<uint16_t>* omega = maps.omega.empty() ? nullptr : &maps.omega;
+    std::vector<uint16_t> computed;
+    std::optional<OpeningProbe> probe;
+    if (!omega && !candidates.empty()) probe.emplace(maps, probe_budget);
+    for (const Candidate& c : candidates) {
+        const int bound = maps.d_face(c.k) + c.margin;  // kept when Ω̃ < bound
+        std::optional<bool> reaches;
+        if (!omega) reaches = probe->reaches(c.k, static_cast<uint16_t>(std::min(bound, 0xFFFF)));
+        if (!reaches && !omega) computed = opening_map(maps.dims, maps.d), omega = &computed;
+        if (!reaches) reaches = DistanceMaps::face_max(*omega, maps.dims, c.k) >= bound;
+        if (!*reaches) edges.push_back(c.edge);
+    }
+}
+
+}  // namespace
+
 std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
-                                 const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool) {
+                                 const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool,
+                                 double probe_budget) {
     PerThread<std::vector<uint32_t>> kept(static_cast<size_t>(pool.size()));
+    PerThread<std::vector<Candidate>> candidates(static_cast<size_t>(pool.size()));
     grid.for_each_cell_of_dimension(pool, 1, [&](int thread, uint32_t i, glm::ivec3 k) {
-        if (dates.in_x(i) && keeps_edge(grid, dates, maps, i, k, rule)) kept[thread].push_back(i);
+        if (!dates.in_x(i)) return;
+        const int margin = lifespan_margin(grid, dates, i, rule);
+        if (margin == k_always)
+            kept[thread].push_back(i);
+        else if (margin > 0)
+            candidates[thread].push_back({i, k, margin});
     });
     std::vector<uint32_t> edges;
     gather_lists(kept, edges);
+    std::vector<Candidate> open;
+    gather_lists(candidates, open);
+    keep_centred(open, maps, static_cast<size_t>(probe_budget * static_cast<double>(maps.d.size())),
+                 edges);
     std::sort(edges.begin(), edges.end());  // visited by plane, not in index order
     return edges;
 }

@@ -17,14 +17,13 @@ enum class Loc1Rule {
     max_over_squares,  // Lifespan(e) > Decenter(e) + max over squares s ∋ e of Lifespan(s)
 };
 
-// The LOC₁ test of one edge e of X (Khalimsky coords k).
-bool keeps_edge(const CellGrid& grid, const DeathMap& dates, const DistanceMaps& maps,
-                uint32_t edge, glm::ivec3 k, Loc1Rule rule);
-
 // The LOC₁ edges of X, sorted, from the dates run (grid: X's cell types; its presence bits
-// are not read).
+// are not read). Only the edges that pass on their lifespan need a decenterness, so maps may
+// come without Ω: it is then probed at those edges (OpeningProbe), up to probe_budget visits
+// per voxel of the grid in all, and computed whole if that does not suffice.
 std::vector<uint32_t> loc1_edges(const CellGrid& grid, const DeathMap& dates,
-                                 const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool);
+                                 const DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool,
+                                 double probe_budget = 1.0);
 
 // The first iteration of the unconstrained run that removes a cell of W = the edges with
 // their vertices (a vertex goes no earlier than its edges, so the edges' deaths tell);

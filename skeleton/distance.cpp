@@ -82,12 +82,13 @@ std::vector<uint16_t> paint_balls(glm::ivec3 dims,
     std::vector<Reach> reach(voxels, 0);
     std::vector<uint16_t> omega(voxels, 0);
     std::vector<uint32_t> frontier, next;
-    // Marks w reached with remaining reach r - 1 by a ball of this radius, when that is more.
+    // Marks w reached with remaining reach r - 1 by a ball of this radius, when that is more;
+    // it goes on when some reach remains.
     auto reach_voxel = [&](uint32_t w, uint32_t r, uint16_t radius, std::vector<uint32_t>& out) {
         if (reach[w] >= r) return;
         if (reach[w] == 0) omega[w] = radius;
         reach[w] = static_cast<Reach>(r);
-        out.push_back(w);
+        if (r > 1) out.push_back(w);
     };
     for (size_t radius = centres.size() - 1; radius >= 1; --radius) {
         const uint16_t here = static_cast<uint16_t>(radius);
@@ -157,12 +158,77 @@ uint16_t DistanceMaps::face_max(const std::vector<uint16_t>& map, glm::ivec3 dim
     return best;
 }
 
+OpeningProbe::OpeningProbe(const DistanceMaps& maps, size_t budget)
+    : m_maps(maps), m_budget(budget), m_visited((maps.d.size() + 63) / 64, 0) {
+    for (uint16_t v : maps.d) m_max_d = std::max(m_max_d, v);
+}
+
+bool OpeningProbe::visit(uint32_t v) {
+    uint64_t& word = m_visited[v / 64];
+    const uint64_t bit = uint64_t{1} << (v % 64);
+    if (word & bit) return false;
+    word |= bit;
+    m_visits.push_back(v);
+    return true;
+}
+
+void OpeningProbe::clear_visits() {
+    for (uint32_t v : m_visits) m_visited[v / 64] = 0;
+    m_budget -= std::min(m_budget, m_visits.size());
+    m_visits.clear();
+}
+
+std::optional<bool> OpeningProbe::reaches(glm::ivec3 k, uint16_t bound) {
+    if (bound == 0) return true;
+    if (bound > m_max_d) return false;
+    const glm::ivec3 dims = m_maps.dims;
+    const std::vector<uint16_t>& d = m_maps.d;
+    const int64_t sy = dims.x, sz = static_cast<int64_t>(dims.x) * dims.y;
+    // The face's voxels (as in face_max), each in its own ball when void.
+    bool found = false;
+    m_frontier.clear();
+    for (int z = std::max((k.z - 1) >> 1, 0); z <= std::min(k.z >> 1, dims.z - 1); ++z)
+        for (int y = std::max((k.y - 1) >> 1, 0); y <= std::min(k.y >> 1, dims.y - 1); ++y)
+            for (int x = std::max((k.x - 1) >> 1, 0); x <= std::min(k.x >> 1, dims.x - 1); ++x) {
+                const uint32_t v = static_cast<uint32_t>(x + sy * y + sz * z);
+                if (!visit(v) || d[v] == 0) continue;
+                found = found || d[v] >= bound;
+                m_frontier.push_back(v);
+            }
+    // Layer t + 1: a voxel w goes on when D(w) > t + 1 and a ball of radius >= bound may still
+    // lie beyond it (D(y) <= D(w) + s for a y at s more steps, and s < max D - (t + 1)).
+    for (uint32_t t = 0; !found && !m_frontier.empty() && m_visits.size() <= m_budget; ++t) {
+        const int far = static_cast<int>(t) + 1;
+        m_next.clear();
+        for (uint32_t v : m_frontier) {
+            const int64_t i = v;
+            const int c[3] = {static_cast<int>(i % sy), static_cast<int>(i / sy % dims.y),
+                              static_cast<int>(i / sz)};
+            const int64_t steps[3] = {1, sy, sz};
+            for (int axis = 0; axis < 3; ++axis)
+                for (int sign : {-1, 1}) {
+                    const int to = c[axis] + sign;
+                    if (to < 0 || to >= dims[axis]) continue;
+                    const uint32_t w = static_cast<uint32_t>(i + sign * steps[axis]);
+                    if (!visit(w) || d[w] <= far) continue;
+                    found = found || d[w] >= bound;
+                    if (d[w] + m_max_d - far - 1 >= bound) m_next.push_back(w);
+                }
+        }
+        m_frontier.swap(m_next);
+    }
+    const bool spent = !found && !m_frontier.empty();
+    clear_visits();
+    if (spent) return std::nullopt;
+    return found;
+}
+
 DistanceMaps compute_distance_maps(glm::ivec3 dims, const std::vector<uint8_t>& void_mask,
-                                   WorkerPool& pool) {
+                                   WorkerPool& pool, bool with_opening) {
     DistanceMaps maps;
     maps.dims = dims;
     maps.d = distance_map(dims, void_mask, pool);
-    maps.omega = opening_map(dims, maps.d);
+    if (with_opening) maps.omega = opening_map(dims, maps.d);
     return maps;
 }
 

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include "skeleton/curvilinear.h"
 #include "skeleton/dates.h"
@@ -66,31 +65,21 @@ std::string dims_text(glm::ivec3 d) {
     return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }
 
-// D and Ω, timed.
-DistanceMaps distance_stage(Result& r, WorkerPool& pool) {
+// D, and Ω with it when asked (LOC₁ of the two runs probes Ω where it needs it), timed.
+DistanceMaps distance_stage(Result& r, WorkerPool& pool, bool with_opening) {
     StageTimer timer(r.stats, &StageSeconds::distance);
-    return compute_distance_maps(r.grid.dims, r.void_mask, pool);
+    return compute_distance_maps(r.grid.dims, r.void_mask, pool, with_opening);
 }
 
-// The dates run, then LOC₁ and Alg. 2 (maps must be ready when LOC₁ starts: compute is called
-// right after the dates run has been started, possibly on its own thread).
-void thin_two_runs(Result& r, DistanceMaps& maps, Loc1Rule rule, bool overlap, WorkerPool& pool) {
+// The dates run, then LOC₁ and Alg. 2.
+void thin_two_runs(Result& r, DistanceMaps& maps, Loc1Rule rule, WorkerPool& pool) {
     DeathMap dates;
     {
-        // With overlap, D and Ω are computed on a thread of their own (serially) meanwhile.
-        std::thread distance_thread;
-        if (overlap) {
-            distance_thread = std::thread([&] {
-                WorkerPool serial(1);
-                maps = distance_stage(r, serial);
-            });
-        }
         StageTimer timer(r.stats, &StageSeconds::dates);
         dates = compute_dates(r.complex, pool);
         r.stats.date_iterations = dates.iterations;
-        if (distance_thread.joinable()) distance_thread.join();
     }
-    if (!overlap) maps = distance_stage(r, pool);
+    maps = distance_stage(r, pool, false);
     std::vector<uint32_t> edges;
     {
         StageTimer timer(r.stats, &StageSeconds::loc1);
@@ -118,12 +107,12 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
     // The thin complex: online (one run), or dates then the constrained run.
     DistanceMaps maps;
     if (options.online) {
-        maps = distance_stage(r, pool);
+        maps = distance_stage(r, pool, true);
         StageTimer timer(r.stats, &StageSeconds::collapse);
         r.stats.thin_iterations =
             thin_online(r.complex, maps, rule, pool, &r.stats.loc1_edges).iterations;
     } else {
-        thin_two_runs(r, maps, rule, options.overlap && pool.size() > 1, pool);
+        thin_two_runs(r, maps, rule, pool);
     }
     {
         StageTimer timer(r.stats, &StageSeconds::graph);
@@ -149,8 +138,9 @@ void skeletonize(Result& r, const Options& options, WorkerPool& pool) {
 }  // namespace
 
 uint64_t estimate_memory(glm::ivec3 dims) {
-    // Per voxel: solid + void masks, D, Ω and reach, node labels (padded) and the result's
-    // node grid, BFS queue. Per cell: state byte, death date, flood-fill marks, work lists.
+    // Per voxel: solid + void masks, D, Ω and reach (when they are needed whole), node labels
+    // (padded) and the result's node grid, BFS queue. Per cell: state byte, death date,
+    // flood-fill marks, work lists.
     const glm::u64vec3 d(dims);
     const uint64_t voxels = d.x * d.y * d.z;
     const uint64_t cells = CellGrid::cell_count(dims);

@@ -21,17 +21,15 @@ struct Options {
     bool max_over_squares = false;  // LOC₁: max over squares' lifespans instead of Birth(e)
     bool online = false;            // decide protection during a single collapse run
     int threads = 0;                // 0: one per hardware thread
-    bool overlap = true;        // compute D and Ω on a thread of their own during the dates run
-    bool compute_betti = true;  // Betti numbers of the void and the skeleton in the stats
-    int required_seeds = 0;     // seeds [0, required_seeds) must lie in an empty component
-    uint64_t memory_limit = 0;  // bytes; 0: the memory available on this machine
+    bool compute_betti = true;      // Betti numbers of the void and the skeleton in the stats
+    int required_seeds = 0;         // seeds [0, required_seeds) must lie in an empty component
+    uint64_t memory_limit = 0;      // bytes; 0: the memory available on this machine
 };
 
 struct StageSeconds {
     double voxelize = 0, complex = 0, dates = 0, distance = 0, loc1 = 0, collapse = 0, graph = 0,
            node_grid = 0, betti = 0;
-    // Everything after voxelization but the (optional) Betti numbers, end to end (stages may
-    // overlap: D and Ω are computed while the dates run).
+    // Everything after voxelization but the (optional) Betti numbers, end to end.
     double skeleton = 0;
 };
 

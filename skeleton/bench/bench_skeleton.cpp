@@ -82,9 +82,7 @@ int main(int argc, char** argv) {
         else if (arg == "--betti")
             options.compute_betti = true;
         else if (arg == "--cpu")
-            cpu = true, options.overlap = false;
-        else if (arg == "--no-overlap")
-            options.overlap = false;
+            cpu = true;
         else if (arg == "--threads" && a + 1 < argc)
             options.threads = std::atoi(argv[++a]);
         else if (arg == "--repeat" && a + 1 < argc)

@@ -79,6 +79,29 @@ void expect_rule(const Volume& v, size_t& immortal, size_t& on_threshold) {
     }
 }
 
+// Without Ω, LOC₁ probes it at the edges that need it, or computes it when its budget is spent:
+// the same edges either way.
+TEST(Curvilinear, EdgesDoNotDependOnHowTheOpeningIsFound) {
+    WorkerPool pool(2);
+    std::vector<Volume> volumes = {testing::room_with_torus(20), testing::two_rooms(24),
+                                   testing::corridor_maze(24), testing::tube(40, 3.5f)};
+    for (unsigned seed = 1; seed <= 4; ++seed)
+        volumes.push_back(testing::random_blobs(20, seed, 14));
+    size_t probed = 0;
+    for (const Volume& v : volumes) {
+        const Prepared p = prepare(v, pool);
+        DistanceMaps d_only = p.maps;
+        d_only.omega.clear();
+        for (Loc1Rule rule : {Loc1Rule::birth, Loc1Rule::max_over_squares}) {
+            const auto expected = loc1_edges(p.grid, p.dates, p.maps, rule, pool);
+            EXPECT_EQ(loc1_edges(p.grid, p.dates, d_only, rule, pool), expected) << v.name;
+            EXPECT_EQ(loc1_edges(p.grid, p.dates, d_only, rule, pool, 0.0), expected) << v.name;
+            probed += expected.size();
+        }
+    }
+    EXPECT_GT(probed, 0u);
+}
+
 TEST(Curvilinear, KeptEdgesFollowTheRule) {
     size_t immortal = 0, on_threshold = 0;
     expect_rule(testing::room_with_torus(20), immortal, on_threshold);

@@ -2,7 +2,9 @@
 // random volumes, and the face extensions D̃, Ω̃ and the decenterness.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
+#include <optional>
 
 #include "skeleton/distance.h"
 #include "volumes.h"
@@ -96,6 +98,47 @@ TEST(Distance, DecenternessIsNeverNegative) {
     for (int c = 0; c < k.z; ++c)
         for (int b = 0; b < k.y; ++b)
             for (int a = 0; a < k.x; ++a) ASSERT_GE(maps.decenter({a, b, c}), 0);
+}
+
+TEST(Distance, OpeningProbeAgreesWithTheOpeningMap) {
+    WorkerPool pool(1);
+    std::vector<Volume> volumes = {testing::room_with_boxes(16), testing::room_with_torus(14)};
+    for (unsigned seed = 1; seed <= 4; ++seed)
+        volumes.push_back(seed % 2 ? testing::random_voxels({12, 11, 10}, seed, 0.9f)
+                                   : testing::random_blobs(13, seed, 6));
+    for (const Volume& v : volumes) {
+        const DistanceMaps maps = compute_distance_maps(v.grid.dims, v.void_mask, pool);
+        OpeningProbe probe(maps, SIZE_MAX);
+        const glm::ivec3 k = 2 * v.grid.dims + 1;
+        for (int c = 0; c < k.z; ++c)
+            for (int b = 0; b < k.y; ++b)
+                for (int a = 0; a < k.x; ++a) {
+                    const int omega = maps.omega_face({a, b, c});
+                    for (int bound : {omega - 1, omega, omega + 1}) {
+                        if (bound < 0) continue;
+                        const auto reaches = probe.reaches({a, b, c}, static_cast<uint16_t>(bound));
+                        ASSERT_TRUE(reaches.has_value());
+                        ASSERT_EQ(*reaches, omega >= bound)
+                            << v.name << " at " << a << "," << b << "," << c << ", bound " << bound;
+                    }
+                }
+    }
+}
+
+TEST(Distance, OpeningProbeStopsWhenItsBudgetIsSpent) {
+    WorkerPool pool(1);
+    const Volume room = testing::room_with_boxes(16);
+    const DistanceMaps maps = compute_distance_maps(room.grid.dims, room.void_mask, pool);
+    // A voxel by a wall, in the ball of a voxel further in: its probe must walk.
+    const glm::ivec3 voxel(1, 5, 8);
+    ASSERT_GT(maps.omega[room.grid.index(voxel)], maps.d[room.grid.index(voxel)]);
+    const glm::ivec3 k = 2 * voxel + 1;
+    const uint16_t omega = maps.omega_face(k);
+    OpeningProbe spent(maps, 3);
+    EXPECT_FALSE(spent.reaches(k, omega).has_value());
+    OpeningProbe enough(maps, room.grid.voxel_count());
+    EXPECT_EQ(enough.reaches(k, omega), std::optional<bool>(true));
+    EXPECT_EQ(enough.reaches(k, omega + 1), std::optional<bool>(false));
 }
 
 }  // namespace
