@@ -1,6 +1,5 @@
 #include "skeleton/node_grid.h"
 
-#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 
