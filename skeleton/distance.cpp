@@ -36,6 +36,17 @@ void relax_rows(uint16_t* first, size_t n, size_t count, size_t stride) {
     for (size_t i = count - 1; i-- > 0;) relax(first + i * stride, first + (i + 1) * stride);
 }
 
+// Calls fn(index) for the grid's voxels that contain the face at Khalimsky coords k: along each
+// axis (k - 1) / 2 and k / 2 (one voxel when k is odd), within the grid.
+template <class Fn>
+void for_each_voxel_of_face(glm::ivec3 dims, glm::ivec3 k, Fn&& fn) {
+    const glm::ivec3 lo = glm::max((k - 1) >> 1, glm::ivec3(0)), hi = glm::min(k >> 1, dims - 1);
+    for (int z = lo.z; z <= hi.z; ++z)
+        for (int y = lo.y; y <= hi.y; ++y)
+            for (int x = lo.x; x <= hi.x; ++x)
+                fn(static_cast<uint32_t>(x + dims.x * (y + static_cast<int64_t>(dims.y) * z)));
+}
+
 // Ball centres, bucketed by radius: voxels with no 6-neighbour at D + 1 (whose ball is not
 // inside a neighbour's).
 std::vector<std::vector<uint32_t>> ball_centres(glm::ivec3 dims,
@@ -139,22 +150,8 @@ std::vector<uint16_t> opening_map(glm::ivec3 dims, const std::vector<uint16_t>& 
 }
 
 uint16_t DistanceMaps::face_max(const std::vector<uint16_t>& map, glm::ivec3 dims, glm::ivec3 k) {
-    // Voxels touching coordinate k along each axis: (k-1)/2 and k/2 (one when k is odd).
     uint16_t best = 0;
-    for (int z = (k.z - 1) >> 1; z <= k.z >> 1; ++z) {
-        if (z < 0 || z >= dims.z) continue;
-        for (int y = (k.y - 1) >> 1; y <= k.y >> 1; ++y) {
-            if (y < 0 || y >= dims.y) continue;
-            for (int x = (k.x - 1) >> 1; x <= k.x >> 1; ++x) {
-                if (x < 0 || x >= dims.x) continue;
-                const size_t i = static_cast<size_t>(x) +
-                                 static_cast<size_t>(dims.x) *
-                                     (static_cast<size_t>(y) +
-                                      static_cast<size_t>(dims.y) * static_cast<size_t>(z));
-                best = std::max(best, map[i]);
-            }
-        }
-    }
+    for_each_voxel_of_face(dims, k, [&](uint32_t i) { best = std::max(best, map[i]); });
     return best;
 }
 
@@ -184,17 +181,14 @@ std::optional<bool> OpeningProbe::reaches(glm::ivec3 k, uint16_t bound) {
     const glm::ivec3 dims = m_maps.dims;
     const std::vector<uint16_t>& d = m_maps.d;
     const int64_t sy = dims.x, sz = static_cast<int64_t>(dims.x) * dims.y;
-    // The face's voxels (as in face_max), each in its own ball when void.
+    // The face's voxels, each in its own ball when void.
     bool found = false;
     m_frontier.clear();
-    for (int z = std::max((k.z - 1) >> 1, 0); z <= std::min(k.z >> 1, dims.z - 1); ++z)
-        for (int y = std::max((k.y - 1) >> 1, 0); y <= std::min(k.y >> 1, dims.y - 1); ++y)
-            for (int x = std::max((k.x - 1) >> 1, 0); x <= std::min(k.x >> 1, dims.x - 1); ++x) {
-                const uint32_t v = static_cast<uint32_t>(x + sy * y + sz * z);
-                if (!visit(v) || d[v] == 0) continue;
-                found = found || d[v] >= bound;
-                m_frontier.push_back(v);
-            }
+    for_each_voxel_of_face(dims, k, [&](uint32_t v) {
+        if (!visit(v) || d[v] == 0) return;
+        found = found || d[v] >= bound;
+        m_frontier.push_back(v);
+    });
     // Layer t + 1: a voxel w goes on when D(w) > t + 1 and a ball of radius >= bound may still
     // lie beyond it (D(y) <= D(w) + s for a y at s more steps, and s < max D - (t + 1)).
     for (uint32_t t = 0; !found && !m_frontier.empty() && m_visits.size() <= m_budget; ++t) {
