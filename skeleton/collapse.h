@@ -277,32 +277,39 @@ private:
 
     // The faces h of a removed cell of dimension D (2D of them, each with 2(4 - D) cofaces, one
     // of them the removed cell): a face left with one coface is a new candidate pair, with none
-    // a new facet.
+    // a new facet. Inlined: as a call, its register saves and restores were a tenth of the
+    // dates run's instructions.
     template <int D>
-    void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread, bool concurrent) {
+    [[gnu::always_inline]] void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread,
+                                            bool concurrent) {
         constexpr int faces = 2 * D, cofaces = 2 * (4 - D);
         const CellNeighbours& table = m_grid.neighbours_of(cell_index);
+        // Held in a local: the atomic loads would make the compiler reload it from the grid.
+        uint8_t* const state = m_grid.data();
+        auto present = [state](uint32_t i) {
+            return std::atomic_ref<uint8_t>(state[i]).load(std::memory_order_relaxed) &
+                   cell::present;
+        };
 #pragma GCC unroll 6
         for (int n = 0; n < faces; ++n) {
             const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
-            const uint8_t s = m_grid.load(h);
+            const uint8_t s = std::atomic_ref<uint8_t>(state[h]).load(std::memory_order_relaxed);
             if (!(s & cell::present)) continue;
-            const CellNeighbours& h_table = m_grid.neighbours_of(h);
             // Count the present cofaces but the removed cell without branches (the loop is
             // unrolled: a constant count of loads beats early exits that the branch predictor
-            // cannot guess); slot: the last one's slot in h's table.
-            int count = 0, slot = 0;
+            // cannot guess).
+            int count = 0;
 #pragma GCC unroll 5
-            for (int c = 0; c < cofaces - 1; ++c) {
-                const uint32_t coface =
-                    static_cast<uint32_t>(cell_index + table.face_siblings[n][c]);
-                const int present = m_grid.load(coface) & cell::present;
-                count += present, slot = present ? table.face_sibling_slots[n][c] : slot;
-            }
+            for (int c = 0; c < cofaces - 1; ++c)
+                count += present(static_cast<uint32_t>(cell_index + table.face_siblings[n][c]));
             if (count == 0) m_policy.became_facet(h, k, thread);
             if (count != 1 || !try_queue(h, concurrent)) continue;
             // Freed within the iteration: it goes now, in a later step, if f is in L (unless f
             // goes first, leaving h a facet); else it is a candidate for the next iteration.
+            // The slot of its last coface is looked up only now, once per freed face.
+            int slot = 0;
+            m_grid.present_cofaces(h, &slot);
+            const CellNeighbours& h_table = m_grid.neighbours_of(h);
             const int h_step = step_of(h_table, slot);
             const FreePair pair{h, static_cast<uint32_t>(h + h_table.cofaces[slot])};
             if (h_step > step && removable(h, s) && in_l(pair.f))

@@ -114,8 +114,7 @@ void CellGrid::build_tables() {
                 for (int c = 0; c < face.coface_count; ++c) {
                     const int64_t offset = n.faces[f] + face.cofaces[c];
                     if (offset == 0) continue;  // this cell
-                    n.face_siblings[f][listed] = offset;
-                    n.face_sibling_slots[f][listed++] = static_cast<uint8_t>(c);
+                    n.face_siblings[f][listed++] = offset;
                 }
             }
         }

@@ -48,10 +48,9 @@ struct CellNeighbours {
     std::array<int8_t, 6> coface_sign{};   // +1 when the coface lies at +axis
     int star_count = 0;                    // every cell strictly containing this one
     std::array<int64_t, 26> star{};
-    // Per face, its cofaces other than this cell: their offsets from this cell and their slots
-    // in the face's own table (2(4 - dimension) - 1 of them: a face has 2(4 - dimension)).
+    // Per face, its cofaces other than this cell, as offsets from this cell (2(4 - dimension) - 1
+    // of them: a face has 2(4 - dimension)).
     std::array<std::array<int64_t, 5>, 6> face_siblings{};
-    std::array<std::array<uint8_t, 5>, 6> face_sibling_slots{};
 };
 
 class CellGrid {

@@ -104,14 +104,17 @@ TEST(Complex, NeighbourOffsetsDependOnTheTypeAlone) {
                     const int axes = moved_axes(n.faces[f]);
                     ASSERT_TRUE(axes == 1 || axes == 2 || axes == 4);
                     ASSERT_EQ(axes & type, axes);
-                    // The face's other cofaces: each slot of the face's table but this cell's.
+                    // The face's other cofaces: each coface in the face's table but this cell.
                     const uint32_t h = static_cast<uint32_t>(i + n.faces[f]);
                     const CellNeighbours& face = grid.neighbours_of(h);
                     std::vector<int> slots;
                     for (int c = 0; c + 1 < face.coface_count; ++c) {
-                        const int slot = n.face_sibling_slots[f][c];
-                        ASSERT_EQ(i + n.face_siblings[f][c], h + face.cofaces[slot]);
-                        ASSERT_NE(h + face.cofaces[slot], i);
+                        const int64_t sibling = i + n.face_siblings[f][c];
+                        ASSERT_NE(sibling, i);
+                        int slot = 0;
+                        while (slot < face.coface_count && h + face.cofaces[slot] != sibling)
+                            ++slot;
+                        ASSERT_LT(slot, face.coface_count);
                         slots.push_back(slot);
                     }
                     std::sort(slots.begin(), slots.end());
