@@ -1,5 +1,6 @@
 #include "skeleton/node_grid.h"
 
+#include <array>
 #include <atomic>
 #include <cstdlib>
 
@@ -107,14 +108,15 @@ bool lower(PaddedLabels& labels, uint32_t w, uint32_t u, uint32_t want) {
 // The parents in [begin, end) of a level pass their node to the neighbours (given offsets) that
 // are unassigned or reached in this level (tag) from a larger node; newly reached ones go to
 // next.
-template <bool Concurrent>
+template <bool Concurrent, size_t N>
 void spread_parents(PaddedLabels& labels, const uint32_t* parents, size_t begin, size_t end,
-                    const std::vector<int64_t>& offsets, uint32_t tag,
+                    const std::array<int64_t, N>& offsets, uint32_t tag,
                     std::vector<uint32_t>& next) {
     for (size_t n = begin; n < end; ++n) {
         const uint32_t v = parents[n];
         const uint32_t node = labels.atomic(v).load(std::memory_order_relaxed) & k_node_bits;
         labels.atomic(v).store(node, std::memory_order_relaxed);  // final now
+#pragma GCC unroll 26
         for (int64_t o : offsets) {
             const uint32_t w = static_cast<uint32_t>(v + o);
             const uint32_t u = labels.atomic(w).load(std::memory_order_relaxed);
@@ -138,8 +140,9 @@ struct Joiner {
 
 // Level-synchronous BFS from the joiners (sorted by level): a voxel takes the smallest node
 // among its neighbours of the level before.
+template <size_t N>
 BfsOrder spread(PaddedLabels& labels, const std::vector<Joiner>& joiners,
-                const std::vector<int64_t>& offsets, WorkerPool& pool) {
+                const std::array<int64_t, N>& offsets, WorkerPool& pool) {
     PerThread<std::vector<uint32_t>> next(static_cast<size_t>(pool.size()));
     BfsOrder order;
     order.voxels.reserve(labels.void_voxels());
@@ -174,16 +177,20 @@ BfsOrder spread(PaddedLabels& labels, const std::vector<Joiner>& joiners,
     return order;
 }
 
-// Offsets to the 6 or the 26 neighbours of a voxel.
-std::vector<int64_t> neighbour_offsets(const PaddedLabels& labels, bool faces_only) {
-    std::vector<int64_t> offsets;
+// Offsets to the 6 (N = 6) or the 26 (N = 26) neighbours of a voxel; a fixed count, so that
+// the BFS's loop over them unrolls.
+template <size_t N>
+std::array<int64_t, N> neighbour_offsets(const PaddedLabels& labels) {
+    static_assert(N == 6 || N == 26);
+    std::array<int64_t, N> offsets{};
+    size_t n = 0;
     for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
                 const int steps = std::abs(dx) + std::abs(dy) + std::abs(dz);
-                if (steps == 0 || (faces_only && steps > 1)) continue;
-                offsets.push_back(dx * labels.stride(0) + dy * labels.stride(1) +
-                                  dz * labels.stride(2));
+                if (steps == 0 || (N == 6 && steps > 1)) continue;
+                offsets[n++] =
+                    dx * labels.stride(0) + dy * labels.stride(1) + dz * labels.stride(2);
             }
     return offsets;
 }
@@ -212,7 +219,7 @@ std::vector<Joiner> seed_nodes(PaddedLabels& labels, const VoxelGrid& grid,
 // The reached voxels next (26) to a void voxel that the BFS of `order` did not reach, each at
 // its level in that BFS, in its order.
 std::vector<Joiner> edges_of_unreached(PaddedLabels& labels, const BfsOrder& order,
-                                       const std::vector<int64_t>& all, WorkerPool& pool) {
+                                       const std::array<int64_t, 26>& all, WorkerPool& pool) {
     // Mark them with a tag bit (no label is tagged after a BFS).
     constexpr uint32_t mark = level_tag(0);
     labels.for_each_row(pool, [&](int, size_t, size_t padded_row) {
@@ -246,7 +253,8 @@ std::vector<int32_t> build_node_grid(const VoxelGrid& grid, const std::vector<ui
     PaddedLabels labels(grid, void_mask, pool);
     // Geodesic 6-neighbour BFS from the nodes; then whatever it could not reach is reached by
     // 26-neighbour steps from the voxels next to it, each joining at its own distance.
-    const auto six = neighbour_offsets(labels, true), all = neighbour_offsets(labels, false);
+    const auto six = neighbour_offsets<6>(labels);
+    const auto all = neighbour_offsets<26>(labels);
     const BfsOrder order = spread(labels, seed_nodes(labels, grid, graph), six, pool);
     if (order.voxels.size() < labels.void_voxels())
         spread(labels, edges_of_unreached(labels, order, all, pool), all, pool);
