@@ -34,20 +34,25 @@ class OnlinePolicy {
 public:
     OnlinePolicy(const CellGrid& grid, const DistanceMaps& maps, Loc1Rule rule, int threads)
         : m_grid(grid), m_maps(maps), m_rule(rule), m_pending(static_cast<size_t>(threads)) {
-        if (rule == Loc1Rule::max_over_squares) m_dates = DeathMap(grid.cell_count());
-        if (rule == Loc1Rule::max_over_squares) init_dates();
+        // The max-over-squares rule needs the squares' dates so far, recorded as the dates
+        // run records them.
+        if (rule != Loc1Rule::max_over_squares) return;
+        m_dates = DeathMap(grid.cell_count());
+        init_dates();
+        m_recorder.emplace(m_dates);
     }
+    OnlinePolicy(const OnlinePolicy&) = delete;  // m_recorder refers to m_dates
+    OnlinePolicy& operator=(const OnlinePolicy&) = delete;
 
     bool may_not_remove(uint32_t) const { return false; }
     void removed(uint32_t f, uint32_t g, uint32_t k) {
-        if (m_rule == Loc1Rule::max_over_squares) {
-            m_dates.set(f, static_cast<uint16_t>(k)), m_dates.set(g, static_cast<uint16_t>(k));
-        }
+        if (m_recorder) m_recorder->removed(f, g, k);
     }
     void became_facet(uint32_t h, uint32_t k, int thread) {
         if (m_grid.dimension(h) == 1) m_pending[thread].push_back({h, k});
     }
     void begin_iteration(CellGrid& grid, uint32_t k) {
+        if (m_recorder) m_recorder->begin_iteration(grid, k);
         schedule_pending();
         if (k >= m_schedule.size()) return;
         // Protect the scheduled edges still in X.
@@ -98,6 +103,7 @@ private:
     const DistanceMaps& m_maps;
     Loc1Rule m_rule;
     DeathMap m_dates;
+    std::optional<DatesPolicy> m_recorder;
     PerThread<std::vector<Pending>> m_pending;
     std::vector<std::vector<uint32_t>> m_schedule;
 };

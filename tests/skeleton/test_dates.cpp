@@ -103,6 +103,64 @@ TEST(Dates, AgreeWithTheLiteralAlgorithm) {
     }
 }
 
+// A tube of 520 voxels shrinks by one voxel at each end per iteration: 260 iterations, past
+// what one byte a date holds, so the map widens part-way through the run.
+TEST(Dates, AgreeWithTheLiteralAlgorithmPastOneByteOfIterations) {
+    WorkerPool pool(2);
+    const Volume tube =
+        testing::make_volume("tube", {3, 3, 522}, {1, 0, 0}, [](int, int, int) { return true; });
+    CellGrid grid = complex_of(tube, pool);
+    const CellGrid x0 = grid.clone();
+    testing::RefComplex ref = testing::to_reference(grid);
+    const uint32_t iterations = testing::reference_collapse(ref, k_unbounded_layers);
+    const DeathMap dates = compute_dates(grid, pool);
+    ASSERT_GT(iterations, 255u);
+    EXPECT_EQ(dates.iterations, iterations);
+    EXPECT_TRUE(dates.wide());
+    for (size_t i = 0; i < ref.death.size(); ++i) {
+        const glm::ivec3 c = ref.coords(i);
+        const uint32_t cell = grid.index(c);
+        ASSERT_EQ(dates.death(cell), ref.death[i]) << c.x << " " << c.y << " " << c.z;
+        // Birth: the latest death among the cofaces in X.
+        uint16_t birth = 0;
+        for (int n = 0; n < x0.neighbours_of(cell).coface_count; ++n) {
+            const glm::ivec3 coface =
+                grid.coords(static_cast<uint32_t>(cell + x0.neighbours_of(cell).cofaces[n]));
+            if (ref.inside(coface)) birth = std::max(birth, ref.death[ref.index(coface)]);
+        }
+        ASSERT_EQ(dates.birth(x0, cell), birth);
+        if (testing::RefComplex::dim(c) == 1) {
+            ASSERT_EQ(dates.birth<1>(x0, cell), birth);
+        }
+    }
+    // Restored part-way, past one byte's dates and beyond the run's end.
+    for (uint32_t d : {254u, 255u, 259u, 300u}) {
+        CellGrid restored = x0.clone();
+        restore_from_dates(restored, dates, d, pool);
+        for (size_t i = 0; i < ref.death.size(); ++i) {
+            const uint32_t cell = grid.index(ref.coords(i));
+            ASSERT_EQ(restored.present(cell), ref.death[i] > d) << "d = " << d;
+        }
+    }
+}
+
+// While the dates fit one byte, a restore past the run's end leaves what the run left.
+TEST(Dates, RestoreBeyondTheLastIterationKeepsOnlyTheSurvivors) {
+    WorkerPool pool(1);
+    const Volume ring = testing::make_volume("ring", {5, 3, 5}, {1, 1, 0},
+                                             [](int x, int, int z) { return !(x == 2 && z == 2); });
+    CellGrid grid = complex_of(ring, pool);
+    const CellGrid x0 = grid.clone();
+    const DeathMap dates = compute_dates(grid, pool);
+    ASSERT_FALSE(dates.wide());
+    for (uint32_t d : {dates.iterations, 254u, 255u, 1000u}) {
+        CellGrid restored = x0.clone();
+        restore_from_dates(restored, dates, d, pool);
+        for (uint32_t i = 0; i < grid.cell_count(); ++i)
+            ASSERT_EQ(restored.present(i), grid.present(i)) << "d = " << d;
+    }
+}
+
 TEST(Dates, BoundedRunIsTheUnboundedRunCutAfterDIterations) {
     WorkerPool pool(2);
     const Volume v = testing::random_blobs(18, 3, 8);
