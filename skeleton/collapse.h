@@ -104,8 +104,9 @@ private:
 
     // The free pairs of X (of W too) start on the candidate list. In Φ(V)⁻ (pure: every cell
     // is a face of a cube) only squares can be free at first: an edge has two squares of any
-    // cube around it, a vertex three edges; so only squares, two coface reads each, are
-    // looked at.
+    // cube around it, a vertex three edges. And a square is there when a cube on either side
+    // is, free when just one is: so the cubes alone tell, each against its three lower
+    // neighbours (those of the padding's first plane, absent, need no look).
     void seed_candidates() {
         if (!m_pure) {
             m_grid.for_each_present(m_pool, [&](int thread, uint32_t i) {
@@ -115,16 +116,22 @@ private:
             return;
         }
         const uint8_t* state = m_grid.data();
-        m_grid.for_each_cell_of_dimension(m_pool, 2, [&](int thread, uint32_t i, glm::ivec3) {
-            const uint8_t s = state[i];
-            if (!(s & cell::present)) return;
-            // A square's two cofaces lie along its one even axis.
-            const CellNeighbours& square = m_grid.neighbours_of(i);
-            const uint32_t lo = static_cast<uint32_t>(i + square.cofaces[0]),
-                           hi = static_cast<uint32_t>(i + square.cofaces[1]);
-            const bool lo_present = state[lo] & cell::present,
-                       hi_present = state[hi] & cell::present;
-            if (lo_present != hi_present) m_next[thread].push_back({i, hi_present ? hi : lo});
+        const size_t first_block = static_cast<size_t>(m_grid.block_stride(2)) / 8;
+        const size_t blocks = m_grid.cell_count() / 8 - first_block;
+        const std::array<uint32_t, 3> strides = {static_cast<uint32_t>(m_grid.block_stride(0)),
+                                                 static_cast<uint32_t>(m_grid.block_stride(1)),
+                                                 static_cast<uint32_t>(m_grid.block_stride(2))};
+        m_pool.for_chunks(blocks, 1 << 12, [&](int thread, size_t begin, size_t end) {
+            std::vector<FreePair>& pairs = m_next[thread];
+            for (size_t b = first_block + begin; b < first_block + end; ++b) {
+                const uint32_t cube = static_cast<uint32_t>(8 * b + 7);
+                const uint8_t here = state[cube] & cell::present;
+                for (int axis = 0; axis < 3; ++axis) {
+                    const uint32_t other = cube - strides[axis];
+                    if (here == (state[other] & cell::present)) continue;
+                    pairs.push_back({cube & ~(uint32_t{1} << axis), here ? cube : other});
+                }
+            }
         });
     }
 
