@@ -103,9 +103,9 @@ TEST(Dates, AgreeWithTheLiteralAlgorithm) {
     }
 }
 
-// A tube of 520 voxels shrinks by one voxel at each end per iteration: 260 iterations, past
-// what one byte a date holds, so the map widens part-way through the run.
-TEST(Dates, AgreeWithTheLiteralAlgorithmPastOneByteOfIterations) {
+// A tube of 520 voxels shrinks by one voxel at each end per iteration: 260 iterations, dates
+// past one byte.
+TEST(Dates, AgreeWithTheLiteralAlgorithmOnALongTube) {
     WorkerPool pool(2);
     const Volume tube =
         testing::make_volume("tube", {3, 3, 522}, {1, 0, 0}, [](int, int, int) { return true; });
@@ -116,7 +116,6 @@ TEST(Dates, AgreeWithTheLiteralAlgorithmPastOneByteOfIterations) {
     const DeathMap dates = compute_dates(grid, pool);
     ASSERT_GT(iterations, 255u);
     EXPECT_EQ(dates.iterations, iterations);
-    EXPECT_TRUE(dates.wide());
     for (size_t i = 0; i < ref.death.size(); ++i) {
         const glm::ivec3 c = ref.coords(i);
         const uint32_t cell = grid.index(c);
@@ -133,7 +132,7 @@ TEST(Dates, AgreeWithTheLiteralAlgorithmPastOneByteOfIterations) {
             ASSERT_EQ(dates.birth<1>(x0, cell), birth);
         }
     }
-    // Restored part-way, past one byte's dates and beyond the run's end.
+    // Restored part-way and beyond the run's end.
     for (uint32_t d : {254u, 255u, 259u, 300u}) {
         CellGrid restored = x0.clone();
         restore_from_dates(restored, dates, d, pool);
@@ -144,7 +143,7 @@ TEST(Dates, AgreeWithTheLiteralAlgorithmPastOneByteOfIterations) {
     }
 }
 
-// While the dates fit one byte, a restore past the run's end leaves what the run left.
+// A restore past the run's end leaves what the run left.
 TEST(Dates, RestoreBeyondTheLastIterationKeepsOnlyTheSurvivors) {
     WorkerPool pool(1);
     const Volume ring = testing::make_volume("ring", {5, 3, 5}, {1, 1, 0},
@@ -152,7 +151,6 @@ TEST(Dates, RestoreBeyondTheLastIterationKeepsOnlyTheSurvivors) {
     CellGrid grid = complex_of(ring, pool);
     const CellGrid x0 = grid.clone();
     const DeathMap dates = compute_dates(grid, pool);
-    ASSERT_FALSE(dates.wide());
     for (uint32_t d : {dates.iterations, 254u, 255u, 1000u}) {
         CellGrid restored = x0.clone();
         restore_from_dates(restored, dates, d, pool);
