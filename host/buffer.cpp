@@ -10,7 +10,7 @@ namespace {
 const vk::BufferUsageFlags STORAGE_USAGE =
     vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eTransferSrc |
     vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eIndirectBuffer |
-    vk::BufferUsageFlagBits::eUniformTexelBuffer;
+    vk::BufferUsageFlagBits::eUniformTexelBuffer | vk::BufferUsageFlagBits::eUniformBuffer;
 
 // The first memory type allowed by `bits` that has all of `wanted`; UINT32_MAX if none.
 uint32_t find_memory_type(const Device& device, uint32_t bits, vk::MemoryPropertyFlags wanted) {

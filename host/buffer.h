@@ -13,8 +13,8 @@ namespace vkskel {
 class Buffer {
 public:
     Buffer() = default;
-    // A device-local storage buffer of `size` bytes (at least 16), usable for transfers and
-    // indirect dispatch.
+    // A device-local storage buffer of `size` bytes (at least 16), usable for transfers,
+    // indirect dispatch, texel buffer views and as a uniform buffer.
     Buffer(const Device& device, vk::DeviceSize size);
 
     vk::Buffer handle() const { return *m_buffer; }

@@ -74,7 +74,8 @@ Kernels::Kernels(const Device& device, const std::vector<std::string>& kernels,
     m_layout = vk::raii::PipelineLayout(dev, {{}, set_layout, push});
 
     std::vector<vk::DescriptorPoolSize> pool_sizes;
-    for (auto type : {vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eUniformTexelBuffer}) {
+    for (auto type : {vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eUniformBuffer,
+                      vk::DescriptorType::eUniformTexelBuffer}) {
         uint32_t n = uint32_t(std::count(bindings.begin(), bindings.end(), type));
         if (n) pool_sizes.emplace_back(type, n);
     }
@@ -110,8 +111,9 @@ void Kernels::bind_buffers(const std::vector<vk::Buffer>& buffers) {
     for (auto buffer : buffers) infos.emplace_back(buffer, 0, VK_WHOLE_SIZE);
     std::vector<vk::WriteDescriptorSet> writes;
     for (uint32_t i = 0; i < infos.size(); ++i)
-        if (m_types.at(i) == vk::DescriptorType::eStorageBuffer)
-            writes.emplace_back(*m_set, i, 0, 1, vk::DescriptorType::eStorageBuffer, nullptr, &infos[i]);
+        if (m_types.at(i) == vk::DescriptorType::eStorageBuffer ||
+            m_types.at(i) == vk::DescriptorType::eUniformBuffer)
+            writes.emplace_back(*m_set, i, 0, 1, m_types.at(i), nullptr, &infos[i]);
     m_device.device().updateDescriptorSets(writes, {});
 }
 

@@ -25,8 +25,8 @@ public:
     Kernels(const Kernels&) = delete;
     Kernels& operator=(const Kernels&) = delete;
 
-    // Points each storage-buffer binding i of the set at buffers[i] (whole range); texel-buffer
-    // bindings are skipped (their entry may be null) and set with bind_texel_buffer.
+    // Points each storage- or uniform-buffer binding i of the set at buffers[i] (whole range);
+    // texel-buffer bindings are skipped (their entry may be null) and set with bind_texel_buffer.
     void bind_buffers(const std::vector<vk::Buffer>& buffers);
     void bind_texel_buffer(uint32_t binding, vk::BufferView view);
 

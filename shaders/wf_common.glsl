@@ -20,7 +20,7 @@ layout(local_size_x = WORKGROUP_SIZE) in;
 
 layout(push_constant) uniform Push { WavefrontPush pc; };
 
-layout(std430, binding = BINDING_PARAMS) readonly buffer ParamsBuffer { RenderParams params; };
+layout(std140, binding = BINDING_PARAMS) uniform ParamsBuffer { RenderParams params; };
 layout(std430, binding = BINDING_SHADING) readonly buffer ShadingBuffer { TriangleShading shading[]; };
 layout(std430, binding = BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
 layout(std430, binding = BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };
