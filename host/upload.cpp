@@ -27,6 +27,9 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.shading = make_buffer(device, gpu.shading);
     buffers.materials = make_buffer(device, gpu.materials);
     buffers.lights = make_buffer(device, gpu.lights);
+    buffers.shading_texels = make_uint4_view(device, buffers.shading);
+    buffers.material_texels = make_uint4_view(device, buffers.materials);
+    buffers.light_texels = make_uint4_view(device, buffers.lights);
     buffers.node_grid = make_buffer(device, guide ? guide->node_grid : std::vector<int32_t>{});
     buffers.importance = make_buffer(device, guide ? guide->importance : std::vector<glm::vec4>{});
     buffers.textured = !gpu.texture_slots.empty();

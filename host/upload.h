@@ -11,6 +11,9 @@ struct SceneBuffers {
     Buffer node_grid, importance;             // skeleton guidance (placeholders without it)
     Buffer texture_slots, texels, texturing;  // placeholders when the scene has none
     vk::raii::BufferView bvh_node_texels{nullptr}, bvh_triangle_texels{nullptr};
+    // R32G32B32A32_UINT views of shading, materials and lights, through which the kernels read
+    // them (vector fetches on lavapipe, where storage buffers are read lane by lane).
+    vk::raii::BufferView shading_texels{nullptr}, material_texels{nullptr}, light_texels{nullptr};
     vk::raii::BufferView texel_view{nullptr};  // R8G8B8A8_UNORM over `texels`
     // What the kernels need compiled in (specialization constants): without them the alpha test
     // and texture lookups fold away, which lavapipe's SIMD code would otherwise execute masked.

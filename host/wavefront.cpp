@@ -13,15 +13,19 @@ using shared::WavefrontPush;
 const std::vector<std::string> KERNELS = {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits",
                                           "wf_shade",  "wf_shadow",     "wf_film"};
 
-// Storage buffers but for the BVH and the images, read through texel buffers (vector fetches
-// on lavapipe), and the parameters, a uniform buffer (on lavapipe one load serves every lane,
-// where a storage buffer is read lane by lane: renders about 8% faster).
+// Storage buffers but for the scene's read-only arrays (the BVH, shading, materials, lights,
+// the images), read through texel buffers, and the parameters, a uniform buffer: lavapipe reads
+// a storage buffer lane by lane, a texel buffer with vector fetches, a uniform buffer once for
+// all lanes.
 std::vector<vk::DescriptorType> binding_types() {
     std::vector<vk::DescriptorType> types(shared::BINDING_COUNT,
                                           vk::DescriptorType::eStorageBuffer);
     types[shared::BINDING_BVH_NODES] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_BVH_TRIANGLES] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_SHADING] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_MATERIALS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_LIGHTS] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_PARAMS] = vk::DescriptorType::eUniformBuffer;
     return types;
 }
@@ -105,6 +109,9 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
+    m_kernels.bind_texel_buffer(shared::BINDING_SHADING, *scene.shading_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_MATERIALS, *scene.material_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_LIGHTS, *scene.light_texels);
     // Per submission: the camera and at most 6 dispatches per bounce, or the wave's end.
     if (settings.time_kernels)
         m_timer = std::make_unique<KernelTimer>(device, 6 * m_settings.bounces_per_submit + 1);

@@ -21,9 +21,9 @@ layout(local_size_x = WORKGROUP_SIZE) in;
 layout(push_constant) uniform Push { WavefrontPush pc; };
 
 layout(std140, binding = BINDING_PARAMS) uniform ParamsBuffer { RenderParams params; };
-layout(std430, binding = BINDING_SHADING) readonly buffer ShadingBuffer { TriangleShading shading[]; };
-layout(std430, binding = BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
-layout(std430, binding = BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };
+layout(binding = BINDING_SHADING) uniform usamplerBuffer shading_texels;
+layout(binding = BINDING_MATERIALS) uniform usamplerBuffer material_texels;
+layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
 layout(std430, binding = BINDING_PATHS) buffer PathBuffer { PathState paths[]; };
 layout(std430, binding = BINDING_QUEUES) coherent buffer QueueBuffer { Queues queues; };
 layout(std430, binding = BINDING_RAY_QUEUE) buffer RayQueue { uint ray_queue[]; };
@@ -35,6 +35,51 @@ layout(std430, binding = BINDING_IMPORTANCE) readonly buffer Importance { vec4 i
 layout(std430, binding = BINDING_TEXTURE_SLOTS) readonly buffer TextureSlots { TextureSlot texture_slots[]; };
 layout(binding = BINDING_TEXELS) uniform samplerBuffer texture_texels;
 layout(std430, binding = BINDING_TEXTURING) readonly buffer Texturing { TriangleTexturing texturing[]; };
+
+// The scene's read-only arrays, a 16-byte texel per vec4 member (shared/scene_types.h asserts
+// the sizes: 80, 128 and 80 bytes).
+vec4 texel_vec4(usamplerBuffer texels, uint i) { return uintBitsToFloat(texelFetch(texels, int(i))); }
+
+TriangleShading load_shading(uint triangle) {
+    uint first = 5u * triangle;
+    TriangleShading s;
+    s.n0 = texel_vec4(shading_texels, first);
+    s.n1 = texel_vec4(shading_texels, first + 1u);
+    s.n2 = texel_vec4(shading_texels, first + 2u);
+    s.uv01 = texel_vec4(shading_texels, first + 3u);
+    s.uv2_ids = texel_vec4(shading_texels, first + 4u);
+    return s;
+}
+// A triangle's TEXCOORD_0 at its vertices 0 and 1 (xy, zw), and at vertex 2 with its ids.
+vec4 shading_uv01(uint triangle) { return texel_vec4(shading_texels, 5u * triangle + 3u); }
+vec4 shading_uv2_ids(uint triangle) { return texel_vec4(shading_texels, 5u * triangle + 4u); }
+
+Material load_material(uint index) {
+    uint first = 8u * index;
+    Material m;
+    m.base_color = texel_vec4(material_texels, first);
+    m.emission = texel_vec4(material_texels, first + 1u);
+    m.specular = texel_vec4(material_texels, first + 2u);
+    m.params = texel_vec4(material_texels, first + 3u);
+    m.transmission = texel_vec4(material_texels, first + 4u);
+    m.attenuation = texel_vec4(material_texels, first + 5u);
+    m.textures = texelFetch(material_texels, int(first + 6u));
+    m.textures2 = texelFetch(material_texels, int(first + 7u));
+    return m;
+}
+
+Light load_light(uint index) {
+    uint first = 5u * index;
+    Light l;
+    l.p0 = texel_vec4(light_texels, first);
+    l.p1 = texel_vec4(light_texels, first + 1u);
+    l.p2 = texel_vec4(light_texels, first + 2u);
+    l.radiance = texel_vec4(light_texels, first + 3u);
+    l.info = texelFetch(light_texels, int(first + 4u));
+    return l;
+}
+// The cumulative choice probability up to and including a light (its p2.w).
+float light_cdf(uint index) { return texel_vec4(light_texels, 5u * index + 2u).w; }
 
 #include "shared/texture.h"
 
@@ -75,8 +120,8 @@ vec2 interpolate2(vec2 a, vec2 b, vec2 c, vec2 uv) { return (1.0f - uv.x - uv.y)
 vec4 interpolate4(vec4 a, vec4 b, vec4 c, vec2 uv) { return (1.0f - uv.x - uv.y) * a + uv.x * b + uv.y * c; }
 
 vec2 triangle_uv0(uint triangle, vec2 b) {
-    vec4 uv01 = shading[triangle].uv01;
-    return interpolate2(uv01.xy, uv01.zw, shading[triangle].uv2_ids.xy, b);
+    vec4 uv01 = shading_uv01(triangle);
+    return interpolate2(uv01.xy, uv01.zw, shading_uv2_ids(triangle).xy, b);
 }
 
 // TEXCOORD_1, for materials with MATERIAL_TEXCOORD1 (the array is a placeholder otherwise).
@@ -102,7 +147,7 @@ uint g_alpha_kind = ALPHA_RAY_EXTENSION;
 // (pixel, sample, bounce, kind) and the triangle, so the decision is deterministic per ray.
 bool bvh_alpha_accept(uint triangle, vec2 barycentrics) {
     if (!SCENE_ALPHA_TESTED) return true;
-    Material m = materials[floatBitsToUint(shading[triangle].uv2_ids.z)];
+    Material m = load_material(floatBitsToUint(shading_uv2_ids(triangle).z));
     float alpha = material_alpha(m, triangle_uv0(triangle, barycentrics),
                                  material_uv1(m, triangle, barycentrics));
     uint dimension = DIM_ALPHA | (g_alpha_kind << ALPHA_KIND_SHIFT) | triangle;
@@ -154,7 +199,7 @@ struct SurfaceHit {
 // the side of the vertex normals. A mapped normal that would lie below the geometric surface
 // (on the side the interpolated normal is flipped to) is not used.
 vec3 shading_normal_of(uint triangle, vec2 b, Material m, vec2 uv0, vec2 uv1, vec3 ng) {
-    TriangleShading s = shading[triangle];
+    TriangleShading s = load_shading(triangle);
     vec3 n = interpolate4(s.n0, s.n1, s.n2, b).xyz;
     n = dot(n, n) > 0.0f ? normalize(n) : ng;
     float side = dot(n, ng) < 0.0f ? -1.0f : 1.0f;
@@ -176,9 +221,10 @@ SurfaceHit surface_hit(PathState state, out Material m) {
     hit.position = (1.0f - b.x - b.y) * p0 + b.x * p1 + b.y * p2;
     hit.geometric_normal = normalize(cross(p1 - p0, p2 - p0));
     hit.front_face = dot(state.direction.xyz, hit.geometric_normal) < 0.0f;
-    hit.material = floatBitsToUint(shading[triangle].uv2_ids.z);
-    hit.light = floatBitsToUint(shading[triangle].uv2_ids.w);
-    m = materials[hit.material];
+    vec4 ids = shading_uv2_ids(triangle);
+    hit.material = floatBitsToUint(ids.z);
+    hit.light = floatBitsToUint(ids.w);
+    m = load_material(hit.material);
     hit.uv0 = triangle_uv0(triangle, b);
     hit.uv1 = material_uv1(m, triangle, b);
     hit.triangle = triangle;

@@ -7,7 +7,7 @@
 
 // Solid-angle pdf with which next-event estimation would have chosen this point.
 float light_pdf(SurfaceHit hit, float distance, vec3 direction) {
-    Light light = lights[hit.light];
+    Light light = load_light(hit.light);
     float cos_light = abs(dot(hit.geometric_normal, direction));
     return pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance * distance, cos_light);
 }

@@ -34,7 +34,7 @@ uint choose_light(float u) {
     uint lo = 0u, hi = params.limits.y - 1u;
     while (lo < hi) {
         uint mid = (lo + hi) / 2u;
-        if (u < lights[mid].p2.w) hi = mid; else lo = mid + 1u;
+        if (u < light_cdf(mid)) hi = mid; else lo = mid + 1u;
     }
     return lo;
 }
@@ -75,7 +75,7 @@ LightSample sample_emissive_triangle(Light light, vec3 position, vec2 u) {
     float cos_light = -dot(ls.wi, light_normal);
     bool two_sided = (light.info.y & MATERIAL_DOUBLE_SIDED) != 0u;
     if (cos_light <= 0.0f && !two_sided) return ls;
-    Material m = materials[light.info.w];
+    Material m = load_material(light.info.w);
     vec2 uv0 = triangle_uv0(light.info.z, b.yz);
     vec2 uv1 = material_uv1(m, light.info.z, b.yz);
     vec3 le = textured_emission(m, uv0, uv1);
@@ -128,7 +128,7 @@ Material material_at(SurfaceHit hit, Material untextured) {
 // contribution (weight 1 for delta lights).
 void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Material m,
                   GuideLobe guide, vec3 side_normal, vec3 throughput) {
-    Light light = lights[choose_light(path_random(path, DIM_LIGHT_CHOICE))];
+    Light light = load_light(choose_light(path_random(path, DIM_LIGHT_CHOICE)));
     LightSample ls = light.info.x == LIGHT_TRIANGLE
                          ? sample_emissive_triangle(light, hit.position, path_random2(path, DIM_LIGHT_POINT))
                          : sample_punctual_light(light, hit.position);

@@ -7,10 +7,12 @@
 
 SHARED_BEGIN
 
-// Descriptor set 0: one storage buffer per binding, the same layout for every kernel.
+// Descriptor set 0, the same layout for every kernel: a storage buffer per binding but for the
+// scene's read-only arrays, which are uniform texel buffers (R32G32B32A32_UINT views of the
+// same bytes unless said otherwise), and the parameters, a uniform buffer.
 const uint BINDING_BVH_NODES = 0u;       // as BVH_BINDING_NODES in shared/bvh.h
 const uint BINDING_BVH_TRIANGLES = 1u;   // as BVH_BINDING_TRIANGLES
-const uint BINDING_PARAMS = 2u;          // RenderParams
+const uint BINDING_PARAMS = 2u;          // RenderParams (uniform buffer)
 const uint BINDING_SHADING = 3u;         // TriangleShading[]
 const uint BINDING_MATERIALS = 4u;       // Material[]
 const uint BINDING_LIGHTS = 5u;          // Light[]
