@@ -14,9 +14,9 @@ const std::vector<std::string> KERNELS = {"wf_camera", "wf_queue_args", "wf_inte
                                           "wf_shade",  "wf_shadow",     "wf_film"};
 
 // Storage buffers but for the scene's read-only arrays (the BVH, shading, materials, lights,
-// the images), read through texel buffers, and the parameters, a uniform buffer: lavapipe reads
-// a storage buffer lane by lane, a texel buffer with vector fetches, a uniform buffer once for
-// all lanes.
+// the images) and a second view of the path state, read through texel buffers, and the
+// parameters, a uniform buffer: lavapipe reads a storage buffer lane by lane, a texel buffer with
+// vector fetches, a uniform buffer once for all lanes.
 std::vector<vk::DescriptorType> binding_types() {
     std::vector<vk::DescriptorType> types(shared::BINDING_COUNT,
                                           vk::DescriptorType::eStorageBuffer);
@@ -27,6 +27,7 @@ std::vector<vk::DescriptorType> binding_types() {
     types[shared::BINDING_MATERIALS] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_LIGHTS] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_PARAMS] = vk::DescriptorType::eUniformBuffer;
+    types[shared::BINDING_PATH_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
     return types;
 }
 
@@ -46,6 +47,9 @@ uint32_t pool_size(const Device& device, const RenderSettings& settings) {
     uint64_t pixels = uint64_t(settings.width) * settings.height;
     uint64_t range = device.limits().maxStorageBufferRange;
     uint64_t fit = range / std::max(sizeof(shared::PathState), sizeof(shared::ShadowRay));
+    // The path state is also read through a texel buffer, a texel per vec4.
+    fit = std::min<uint64_t>(fit, device.limits().maxTexelBufferElements /
+                                      (sizeof(shared::PathState) / 16));
     uint64_t cap = settings.pool_paths ? settings.pool_paths : (1u << 18);
     return uint32_t(std::min({pixels, fit, cap}));
 }
@@ -105,13 +109,15 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
          m_queues.handle(), m_ray_queue.handle(), m_material_queue.handle(),
          m_shadow_queue.handle(), m_film.buffer().handle(), scene.node_grid.handle(),
          scene.importance.handle(), scene.texture_slots.handle(), scene.texels.handle(),
-         scene.texturing.handle()});
+         scene.texturing.handle(), {}});
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
     m_kernels.bind_texel_buffer(shared::BINDING_SHADING, *scene.shading_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_MATERIALS, *scene.material_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_LIGHTS, *scene.light_texels);
+    m_path_texels = make_uint4_view(device, m_paths);
+    m_kernels.bind_texel_buffer(shared::BINDING_PATH_TEXELS, *m_path_texels);
     // Per submission: the camera and at most 6 dispatches per bounce, or the wave's end.
     if (settings.time_kernels)
         m_timer = std::make_unique<KernelTimer>(device, 6 * m_settings.bounces_per_submit + 1);

@@ -79,6 +79,7 @@ private:
     uint32_t m_pool;
     Kernels m_kernels;
     Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_shadow_queue;
+    vk::raii::BufferView m_path_texels{nullptr};
     Film m_film;
     std::unique_ptr<KernelTimer> m_timer;  // null unless settings.time_kernels
 };

@@ -25,6 +25,7 @@ layout(binding = BINDING_SHADING) uniform usamplerBuffer shading_texels;
 layout(binding = BINDING_MATERIALS) uniform usamplerBuffer material_texels;
 layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
 layout(std430, binding = BINDING_PATHS) buffer PathBuffer { PathState paths[]; };
+layout(binding = BINDING_PATH_TEXELS) uniform usamplerBuffer path_texels;
 layout(std430, binding = BINDING_QUEUES) coherent buffer QueueBuffer { Queues queues; };
 layout(std430, binding = BINDING_RAY_QUEUE) buffer RayQueue { uint ray_queue[]; };
 layout(std430, binding = BINDING_MATERIAL_QUEUE) buffer MaterialQueue { uint material_queue[]; };
@@ -80,6 +81,22 @@ Light load_light(uint index) {
 }
 // The cumulative choice probability up to and including a light (its p2.w).
 float light_cdf(uint index) { return texel_vec4(light_texels, 5u * index + 2u).w; }
+
+// A path's state as the kernels before this one left it, through the texel view of the paths
+// buffer (the kernels write it through the storage buffer; each dispatch's barrier makes the
+// writes visible to the next one's reads).
+PathState load_path(uint path) {
+    uint first = 7u * path;
+    PathState p;
+    p.origin = texel_vec4(path_texels, first);
+    p.direction = texel_vec4(path_texels, first + 1u);
+    p.throughput = texel_vec4(path_texels, first + 2u);
+    p.radiance = texel_vec4(path_texels, first + 3u);
+    p.hit = texel_vec4(path_texels, first + 4u);
+    p.albedo = texel_vec4(path_texels, first + 5u);
+    p.normal = texel_vec4(path_texels, first + 6u);
+    return p;
+}
 
 #include "shared/texture.h"
 

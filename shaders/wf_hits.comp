@@ -44,7 +44,7 @@ void main() {
     uint entry = queue_entry(QUEUE_RAY);
     if (entry == INVALID_INDEX) return;
     uint path = ray_queue[entry];
-    PathState state = paths[path];
+    PathState state = load_path(path);
     // Escaped: the constant background (not light-sampled, so no MIS weight).
     if (state.hit.x < 0.0f) {
         paths[path].radiance.rgb += state.throughput.rgb * params.background.rgb;

@@ -163,7 +163,7 @@ void main() {
     uint entry = queue_entry(QUEUE_MATERIAL);
     if (entry == INVALID_INDEX) return;
     uint path = material_queue[entry];
-    PathState state = paths[path];
+    PathState state = load_path(path);
     Material untextured;
     SurfaceHit hit = surface_hit(state, untextured);
     Material m = material_at(hit, untextured);

@@ -27,7 +27,8 @@ const uint BINDING_IMPORTANCE = 13u;     // vec4[] per (node, guided light): xyz
 const uint BINDING_TEXTURE_SLOTS = 14u;  // TextureSlot[] (shared/texture.h)
 const uint BINDING_TEXELS = 15u;         // uniform texel buffer, R8G8B8A8_UNORM: every image
 const uint BINDING_TEXTURING = 16u;      // TriangleTexturing[] (placeholder when unused)
-const uint BINDING_COUNT = 17u;
+const uint BINDING_PATH_TEXELS = 17u;    // PathState[] as at BINDING_PATHS, for reading
+const uint BINDING_COUNT = 18u;
 
 const uint WORKGROUP_SIZE = 64u;
 
