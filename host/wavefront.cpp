@@ -48,8 +48,8 @@ uint32_t pool_size(const Device& device, const RenderSettings& settings) {
     uint64_t range = device.limits().maxStorageBufferRange;
     uint64_t fit = range / std::max(sizeof(shared::PathState), sizeof(shared::ShadowRay));
     // The path state is also read through a texel buffer, a texel per vec4.
-    fit = std::min<uint64_t>(fit, device.limits().maxTexelBufferElements /
-                                      (sizeof(shared::PathState) / 16));
+    fit = std::min<uint64_t>(fit,
+                             device.limits().maxTexelBufferElements / shared::PATH_STATE_TEXELS);
     uint64_t cap = settings.pool_paths ? settings.pool_paths : (1u << 18);
     return uint32_t(std::min({pixels, fit, cap}));
 }

@@ -37,12 +37,12 @@ layout(std430, binding = BINDING_TEXTURE_SLOTS) readonly buffer TextureSlots { T
 layout(binding = BINDING_TEXELS) uniform samplerBuffer texture_texels;
 layout(std430, binding = BINDING_TEXTURING) readonly buffer Texturing { TriangleTexturing texturing[]; };
 
-// The scene's read-only arrays, a 16-byte texel per vec4 member (shared/scene_types.h asserts
-// the sizes: 80, 128 and 80 bytes).
+// The scene's read-only arrays and the path state, a 16-byte texel per vec4 member (the
+// *_TEXELS constants of shared/scene_types.h and shared/wavefront.h, asserted against sizeof).
 vec4 texel_vec4(usamplerBuffer texels, uint i) { return uintBitsToFloat(texelFetch(texels, int(i))); }
 
 TriangleShading load_shading(uint triangle) {
-    uint first = 5u * triangle;
+    uint first = TRIANGLE_SHADING_TEXELS * triangle;
     TriangleShading s;
     s.n0 = texel_vec4(shading_texels, first);
     s.n1 = texel_vec4(shading_texels, first + 1u);
@@ -52,11 +52,15 @@ TriangleShading load_shading(uint triangle) {
     return s;
 }
 // A triangle's TEXCOORD_0 at its vertices 0 and 1 (xy, zw), and at vertex 2 with its ids.
-vec4 shading_uv01(uint triangle) { return texel_vec4(shading_texels, 5u * triangle + 3u); }
-vec4 shading_uv2_ids(uint triangle) { return texel_vec4(shading_texels, 5u * triangle + 4u); }
+vec4 shading_uv01(uint triangle) {
+    return texel_vec4(shading_texels, TRIANGLE_SHADING_TEXELS * triangle + 3u);
+}
+vec4 shading_uv2_ids(uint triangle) {
+    return texel_vec4(shading_texels, TRIANGLE_SHADING_TEXELS * triangle + 4u);
+}
 
 Material load_material(uint index) {
-    uint first = 8u * index;
+    uint first = MATERIAL_TEXELS * index;
     Material m;
     m.base_color = texel_vec4(material_texels, first);
     m.emission = texel_vec4(material_texels, first + 1u);
@@ -70,7 +74,7 @@ Material load_material(uint index) {
 }
 
 Light load_light(uint index) {
-    uint first = 5u * index;
+    uint first = LIGHT_TEXELS * index;
     Light l;
     l.p0 = texel_vec4(light_texels, first);
     l.p1 = texel_vec4(light_texels, first + 1u);
@@ -80,13 +84,13 @@ Light load_light(uint index) {
     return l;
 }
 // The cumulative choice probability up to and including a light (its p2.w).
-float light_cdf(uint index) { return texel_vec4(light_texels, 5u * index + 2u).w; }
+float light_cdf(uint index) { return texel_vec4(light_texels, LIGHT_TEXELS * index + 2u).w; }
 
 // A path's state as the kernels before this one left it, through the texel view of the paths
 // buffer (the kernels write it through the storage buffer; each dispatch's barrier makes the
 // writes visible to the next one's reads).
 PathState load_path(uint path) {
-    uint first = 7u * path;
+    uint first = PATH_STATE_TEXELS * path;
     PathState p;
     p.origin = texel_vec4(path_texels, first);
     p.direction = texel_vec4(path_texels, first + 1u);

@@ -27,7 +27,8 @@
 //           BVH_BINDING_TRIANGLES: storage buffers bvh_nodes[] / bvh_triangles[] by default, or,
 //           with BVH_TEXEL_BUFFERS defined, uniform texel buffers (R32G32B32A32_UINT views of
 //           the same bytes), about 1.6x faster on lavapipe. Check maxTexelBufferElements
-//           (3 texels a node, 3 a triangle; the spec only guarantees 65536).
+//           (BVH_NODE_TEXELS a node, BVH_TRIANGLE_TEXELS a triangle; the spec only
+//           guarantees 65536).
 //
 // Alpha. A triangle whose v0.w holds the bits of BVH_TRIANGLE_ALPHA (alpha MASK or BLEND) is
 // asked, at each geometric hit, whether the ray stops there; a refusal lets the ray go on as if
@@ -79,6 +80,10 @@ const float BVH_MIN_DIRECTION = 1e-37f;
 const float BVH_SLAB_SLACK = 1.0000004f;
 // BvhTriangle.v0.w bits: the triangle takes the alpha test (see above).
 const uint BVH_TRIANGLE_ALPHA = 1u;
+
+// A node and a triangle in 16-byte texels, for the texel-buffer views of them.
+const uint BVH_NODE_TEXELS = 3u;
+const uint BVH_TRIANGLE_TEXELS = 3u;
 
 // Four children: quantised bounds and what they are (see "Layout" above).
 struct BvhNode {
@@ -173,7 +178,7 @@ layout(set = BVH_SET, binding = BVH_BINDING_NODES) uniform usamplerBuffer bvh_no
 layout(set = BVH_SET, binding = BVH_BINDING_TRIANGLES) uniform usamplerBuffer bvh_triangle_texels;
 
 BvhNode bvh_load_node(uint i) {
-    int texel = int(3u * i);
+    int texel = int(BVH_NODE_TEXELS * i);
     uvec4 head = texelFetch(bvh_node_texels, texel);
     BvhNode node;
     node.origin = uintBitsToFloat(head.xyz);
@@ -184,7 +189,7 @@ BvhNode bvh_load_node(uint i) {
 }
 
 BvhTriangle bvh_load_triangle(uint i) {
-    int texel = int(3u * i);
+    int texel = int(BVH_TRIANGLE_TEXELS * i);
     BvhTriangle triangle;
     triangle.v0 = uintBitsToFloat(texelFetch(bvh_triangle_texels, texel));
     triangle.v1 = uintBitsToFloat(texelFetch(bvh_triangle_texels, texel + 1));
@@ -497,10 +502,10 @@ SHARED_END
 #ifdef __cplusplus
 #include <cstddef>
 namespace vkskel::shared {
-static_assert(sizeof(BvhNode) == 48);
+static_assert(sizeof(BvhNode) == 16 * BVH_NODE_TEXELS);
 static_assert(offsetof(BvhNode, exponents) == 12 && offsetof(BvhNode, lo) == 16);
 static_assert(offsetof(BvhNode, hi) == 32);
-static_assert(sizeof(BvhTriangle) == 48);
+static_assert(sizeof(BvhTriangle) == 16 * BVH_TRIANGLE_TEXELS);
 static_assert(offsetof(BvhTriangle, v1) == 16 && offsetof(BvhTriangle, v2) == 32);
 static_assert(sizeof(BvhRay) == 32);
 static_assert(offsetof(BvhRay, tmin) == 12 && offsetof(BvhRay, direction) == 16);

@@ -83,19 +83,24 @@ struct Light {
                           // order) or INVALID_INDEX, w = material or INVALID_INDEX
 };
 
+// The arrays' elements in 16-byte texels, for the kernels' texel-buffer views of them.
+const uint MATERIAL_TEXELS = 8u;
+const uint TRIANGLE_SHADING_TEXELS = 5u;
+const uint LIGHT_TEXELS = 5u;
+
 SHARED_END
 
 #ifdef __cplusplus
 #include <cstddef>
 namespace vkskel::shared {
-static_assert(sizeof(Material) == 128);
+static_assert(sizeof(Material) == 16 * MATERIAL_TEXELS);
 static_assert(offsetof(Material, emission) == 16 && offsetof(Material, params) == 48);
 static_assert(offsetof(Material, transmission) == 64 && offsetof(Material, textures) == 96);
 static_assert(sizeof(TextureSlot) == 48 && offsetof(TextureSlot, transform_v) == 32);
-static_assert(sizeof(TriangleShading) == 80);
+static_assert(sizeof(TriangleShading) == 16 * TRIANGLE_SHADING_TEXELS);
 static_assert(offsetof(TriangleShading, uv01) == 48 && offsetof(TriangleShading, uv2_ids) == 64);
 static_assert(sizeof(TriangleTexturing) == 80 && offsetof(TriangleTexturing, uv1_01) == 48);
-static_assert(sizeof(Light) == 80);
+static_assert(sizeof(Light) == 16 * LIGHT_TEXELS);
 static_assert(offsetof(Light, radiance) == 48 && offsetof(Light, info) == 64);
 }  // namespace vkskel::shared
 #endif

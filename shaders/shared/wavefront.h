@@ -100,6 +100,8 @@ struct PathState {
     vec4 albedo;            // first hit: rgb albedo, w = depth (distance to first hit)
     vec4 normal;            // first hit: xyz shading normal, w = skeleton node + 1 (0: none)
 };
+// A PathState in 16-byte texels, for the kernels' texel-buffer view of the paths.
+const uint PATH_STATE_TEXELS = 7u;
 
 // A shadow ray and what it carries if unoccluded.
 struct ShadowRay {
@@ -137,7 +139,7 @@ static_assert(sizeof(RenderParams) == 176 && offsetof(RenderParams, image) == 64
 static_assert(offsetof(RenderParams, background) == 160);
 static_assert(offsetof(RenderParams, guide_origin) == 96 && offsetof(RenderParams, guide_weights) == 144);
 static_assert(sizeof(WavefrontPush) == 32);
-static_assert(sizeof(PathState) == 112 && offsetof(PathState, hit) == 64);
+static_assert(sizeof(PathState) == 16 * PATH_STATE_TEXELS && offsetof(PathState, hit) == 64);
 static_assert(sizeof(ShadowRay) == 48);
 static_assert(sizeof(Queues) == 96 && offsetof(Queues, dispatch) == 32);
 static_assert(offsetof(Queues, totals) == 80);
