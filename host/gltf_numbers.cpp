@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -82,18 +83,51 @@ const std::vector<Rule>& rules() {
     return all;
 }
 
+// The properties that the glTF schema requires, by the path of the object that holds them.
+struct Required {
+    std::vector<std::string_view> pattern;
+    std::vector<std::string_view> keys;
+};
+
+const std::vector<Required>& required_properties() {
+    static const std::vector<Required> all = {
+        {{}, {"asset"}},
+        {{"asset"}, {"version"}},
+        {{"meshes", "#"}, {"primitives"}},
+        {{"meshes", "#", "primitives", "#"}, {"attributes"}},
+        {{"accessors", "#"}, {"componentType", "count", "type"}},
+        {{"accessors", "#", "sparse"}, {"count", "indices", "values"}},
+        {{"accessors", "#", "sparse", "indices"}, {"bufferView", "componentType"}},
+        {{"accessors", "#", "sparse", "values"}, {"bufferView"}},
+        {{"bufferViews", "#"}, {"buffer", "byteLength"}},
+        {{"buffers", "#"}, {"byteLength"}},
+        {{"cameras", "#"}, {"type"}},
+        {{"cameras", "#", "perspective"}, {"yfov", "znear"}},
+        {{"cameras", "#", "orthographic"}, {"xmag", "ymag", "zfar", "znear"}},
+        {{"skins", "#"}, {"joints"}},
+        {{"animations", "#"}, {"channels", "samplers"}},
+        {{"animations", "#", "channels", "#"}, {"sampler", "target"}},
+        {{"animations", "#", "channels", "#", "target"}, {"path"}},
+        {{"animations", "#", "samplers", "#"}, {"input", "output"}},
+        {{"extensions", "KHR_lights_punctual", "lights", "#"}, {"type"}},
+    };
+    return all;
+}
+
 // One step of the path to the current value: an object key, or an array element.
 struct Step {
     bool element = false;
     std::string key;
-    size_t index = 0;  // of an element; it moves on as the array's values come
+    size_t index = 0;               // of an element; it moves on as the array's values come
+    std::vector<std::string> keys;  // of an object: the keys seen so far
+    std::string type;               // of an object: its "type", when that is a string
 };
 
 bool matches(std::string_view pattern, const Step& step) {
     return pattern == "#" ? step.element : !step.element && (pattern == "*" || pattern == step.key);
 }
 
-bool inside(const std::vector<Step>& path, std::string_view key) {
+bool inside(std::span<const Step> path, std::string_view key) {
     return std::any_of(path.begin(), path.end(),
                        [&](const Step& step) { return !step.element && step.key == key; });
 }
@@ -116,10 +150,11 @@ const Range* range_at(const std::vector<Step>& path) {
     return nullptr;
 }
 
-// "nodes[3].mesh"
-std::string path_text(const std::vector<Step>& path) {
+// "nodes[3].mesh": the first `length` steps of the path (all by default).
+std::string path_text(const std::vector<Step>& path, size_t length = std::string::npos) {
     std::string text;
-    for (const Step& step : path) {
+    for (size_t i = 0; i < std::min(length, path.size()); ++i) {
+        const Step& step = path[i];
         if (step.element)
             text += "[" + std::to_string(step.index) + "]";
         else
@@ -128,9 +163,30 @@ std::string path_text(const std::vector<Step>& path) {
     return text;
 }
 
-// Follows the path through the document's events and checks each value that a rule names.
+// The properties that the object closing now (the last step of `path`) must hold: the
+// schema's, an index in a material's textureInfo, and a camera's object of its type.
+std::vector<std::string_view> required_at(const std::vector<Step>& path) {
+    const std::span<const Step> object(path.data(), path.size() - 1);
+    std::vector<std::string_view> keys;
+    for (const Required& rule : required_properties()) {
+        if (rule.pattern.size() == object.size() &&
+            std::equal(rule.pattern.begin(), rule.pattern.end(), object.begin(), matches))
+            keys.insert(keys.end(), rule.keys.begin(), rule.keys.end());
+    }
+    if (object.size() >= 2 && object[0].key == "materials" && !inside(object, "extras") &&
+        object.back().key.ends_with("Texture"))
+        keys.push_back("index");
+    const std::string& type = path.back().type;
+    if (object.size() == 2 && object[0].key == "cameras" &&
+        (type == "perspective" || type == "orthographic"))
+        keys.push_back(type);
+    return keys;
+}
+
+// Follows the path through the document's events and checks each value that a rule names, and
+// each object closing for the properties it must hold.
 // Other values in extension objects are free; only their integers must fit 32 bits.
-class IntegerChecker : public nlohmann::json_sax<nlohmann::json> {
+class PropertyChecker : public nlohmann::json_sax<nlohmann::json> {
 public:
     bool null() override { return not_a_number("null"); }
     bool boolean(bool) override { return not_a_number("a boolean"); }
@@ -144,7 +200,11 @@ public:
     bool number_float(number_float_t, const string_t& text) override {
         return not_a_number(text.c_str());
     }
-    bool string(string_t&) override { return not_a_number("a string"); }
+    bool string(string_t& value) override {
+        if (!m_path.empty() && !m_path.back().element && m_path.back().key == "type")
+            m_path.back().type = value;
+        return not_a_number("a string");
+    }
     bool binary(binary_t&) override { return not_a_number("binary"); }
     bool start_object(std::size_t) override {
         not_a_number("an object");
@@ -153,13 +213,20 @@ public:
     }
     bool key(string_t& k) override {
         m_path.back().key = k;
+        m_path.back().keys.push_back(k);
         return true;
     }
-    bool end_object() override { return close(); }
+    bool end_object() override {
+        check_required();
+        return close();
+    }
     bool start_array(std::size_t) override {
         not_a_number("an array");
         // The first value moves the index on to 0.
-        m_path.push_back({true, {}, std::numeric_limits<size_t>::max()});
+        Step element;
+        element.element = true;
+        element.index = std::numeric_limits<size_t>::max();
+        m_path.push_back(element);
         return true;
     }
     bool end_array() override { return close(); }
@@ -192,14 +259,24 @@ private:
         m_path.pop_back();
         return true;
     }
+    // tinygltf's own messages for these name no element, and some the wrong one.
+    void check_required() const {
+        const std::vector<std::string>& seen = m_path.back().keys;
+        for (std::string_view key : required_at(m_path)) {
+            if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+            const std::string object = path_text(m_path, m_path.size() - 1);
+            throw Error((object.empty() ? "the file" : object) + " has no \"" + std::string(key) +
+                        "\", which glTF requires");
+        }
+    }
 
     std::vector<Step> m_path;
 };
 
 }  // namespace
 
-void check_integers(const char* json, size_t size) {
-    IntegerChecker checker;
+void check_properties(const char* json, size_t size) {
+    PropertyChecker checker;
     nlohmann::json::sax_parse(json, json + size, &checker, nlohmann::json::input_format_t::json,
                               false);
 }

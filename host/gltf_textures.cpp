@@ -116,7 +116,6 @@ TextureInfoJson texture_info(const tinygltf::NormalTextureInfo& info, const std:
 
 TextureInfoJson texture_info(const tinygltf::Value& object, const std::string& what) {
     if (!object.IsObject()) throw Error(what + " is not an object");
-    if (!object.Has("index")) throw Error(what + " has no texture index");
     TextureInfoJson info;
     info.index = integer_member(object, "index", -1, what);
     if (info.index < 0)

@@ -245,7 +245,7 @@ tinygltf::Model parse(std::vector<unsigned char>& bytes, const std::string& path
     if (!glb && (ext == ".glb" || ext == ".GLB")) throw Error("not a GLB file (bad magic)");
     const GlbJson json = glb ? check_glb(bytes) : GlbJson{0, bytes.size()};
     check_json_depth(bytes.data() + json.offset, json.length);
-    gltf::check_integers(reinterpret_cast<const char*>(bytes.data() + json.offset), json.length);
+    gltf::check_properties(reinterpret_cast<const char*>(bytes.data() + json.offset), json.length);
     tinygltf::TinyGLTF loader;
     uint64_t limit = options.max_bytes;
     loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_whole_file,

@@ -998,6 +998,42 @@ TEST(SceneGltfBadInput, IntegersOutOfRangeOrOfTheWrongType) {
     EXPECT_EQ(load(extras, w).triangle_count(), 1u);
 }
 
+// Properties that the schema requires are checked before tinygltf reads the file: its messages
+// name no element, and for a perspective camera without yfov they named an orthographic one.
+TEST(SceneGltfBadInput, MissingRequiredProperties) {
+    const auto expect = [](const std::function<void(json&)>& edit, const std::string& needle) {
+        Gltf g = lit_triangle({{"camera", 0}});
+        g.push("cameras",
+               {{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}});
+        Warnings w;
+        EXPECT_EQ(load(g, w).triangle_count(), 1u);  // as built, it loads
+        edit(g.doc());
+        expect_gltf_error(g, needle + "\", which glTF requires");
+    };
+    expect([](json& d) { d["cameras"][0]["perspective"].erase("yfov"); },
+           "cameras[0].perspective has no \"yfov");
+    expect([](json& d) { d["cameras"][0].erase("perspective"); },
+           "cameras[0] has no \"perspective");
+    expect([](json& d) { d["cameras"][0].erase("type"); }, "cameras[0] has no \"type");
+    expect([](json& d) { d["accessors"][0].erase("count"); }, "accessors[0] has no \"count");
+    expect([](json& d) { d["bufferViews"][0].erase("buffer"); }, "bufferViews[0] has no \"buffer");
+    expect([](json& d) { d["meshes"][0]["primitives"][0].erase("attributes"); },
+           "meshes[0].primitives[0] has no \"attributes");
+    expect([](json& d) { d["meshes"][0].erase("primitives"); }, "meshes[0] has no \"primitives");
+    expect([](json& d) { d["asset"].erase("version"); }, "asset has no \"version");
+    expect([](json& d) { d.erase("asset"); }, "the file has no \"asset");
+    expect(
+        [](json& d) {
+            d["materials"][0]["emissiveTexture"] = {{"texCoord", 0}};
+        },
+        "materials[0].emissiveTexture has no \"index");
+    expect(
+        [](json& d) {
+            d["extensions"]["KHR_lights_punctual"]["lights"] = {{{"color", {1, 1, 1}}}};
+        },
+        "extensions.KHR_lights_punctual.lights[0] has no \"type");
+}
+
 // A data: URI that tinygltf cannot decode (not base64, or without a media type) is named as
 // such, without its payload; tinygltf calls it a missing file.
 TEST(SceneGltfBadInput, DataUriThatIsNotBase64) {

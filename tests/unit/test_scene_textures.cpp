@@ -584,7 +584,7 @@ TEST(SceneTexturesBadInput, TextureIndexOutOfRange) {
     Gltf n =
         quad({{"extensions",
                {{"KHR_materials_transmission", {{"transmissionTexture", {{"texCoord", 0}}}}}}}});
-    expect_gltf_error(n, "transmissionTexture has no texture index");
+    expect_gltf_error(n, "transmissionTexture has no \"index\", which glTF requires");
 }
 
 TEST(SceneTexturesBadInput, SamplerIndexOutOfRange) {
