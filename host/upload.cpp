@@ -36,6 +36,13 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.alpha_tested = std::any_of(bvh.triangles.begin(), bvh.triangles.end(), [](const auto& t) {
         return (glm::floatBitsToUint(t.v0.w) & shared::BVH_TRIANGLE_ALPHA) != 0u;
     });
+    for (const shared::Light& light : gpu.lights) {
+        const bool triangle = light.info.x == shared::LIGHT_TRIANGLE;
+        buffers.triangle_lights |= triangle;
+        buffers.punctual_lights |= !triangle;
+    }
+    buffers.transmissive = std::any_of(gpu.materials.begin(), gpu.materials.end(),
+                                       [](const auto& m) { return m.transmission.x > 0.0f; });
     buffers.texture_slots = make_buffer(device, gpu.texture_slots);
     buffers.texels = make_buffer(device, gpu.texels);
     buffers.texel_view = make_rgba8_view(device, buffers.texels);

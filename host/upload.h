@@ -15,10 +15,13 @@ struct SceneBuffers {
     // them (vector fetches on lavapipe, where storage buffers are read lane by lane).
     vk::raii::BufferView shading_texels{nullptr}, material_texels{nullptr}, light_texels{nullptr};
     vk::raii::BufferView texel_view{nullptr};  // R8G8B8A8_UNORM over `texels`
-    // What the kernels need compiled in (specialization constants): without them the alpha test
-    // and texture lookups fold away, which lavapipe's SIMD code would otherwise execute masked.
-    bool alpha_tested = false;                 // some BVH triangle carries BVH_TRIANGLE_ALPHA
-    bool textured = false;                     // some material has a texture slot
+    // What the kernels need compiled in (specialization constants): the code of what a scene
+    // lacks folds away, which lavapipe's SIMD code would otherwise execute masked.
+    bool alpha_tested = false;     // some BVH triangle carries BVH_TRIANGLE_ALPHA
+    bool textured = false;         // some material has a texture slot
+    bool triangle_lights = false;  // some light is an emissive triangle
+    bool punctual_lights = false;  // some light is a KHR_lights_punctual one
+    bool transmissive = false;     // some material has a transmission factor > 0
 };
 
 // `guide` may be null (no skeleton guidance). Throws Error when the textures do not fit the

@@ -66,6 +66,15 @@ void barrier(vk::CommandBuffer cmd) {
         memory, {}, {});
 }
 
+// The kernels' specialization constants (wf_common.glsl), in constant_id order: what the scene
+// and the render do not use folds away at pipeline creation.
+std::vector<uint32_t> kernel_constants(const SceneBuffers& scene,
+                                       const shared::RenderParams& params) {
+    const bool guided = (params.image.w & shared::RENDER_GUIDE) != 0u;
+    return {scene.alpha_tested,    scene.textured,        guided,
+            scene.triangle_lights, scene.punctual_lights, scene.transmissive};
+}
+
 }  // namespace
 
 shared::RenderParams make_render_params(const RenderSettings& s, uint32_t light_count) {
@@ -91,7 +100,7 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
       m_light_count(light_count),
       m_pool(pool_size(device, settings)),
       m_kernels(device, KERNELS, binding_types(), sizeof(WavefrontPush),
-                {scene.alpha_tested ? 1u : 0u, scene.textured ? 1u : 0u}),
+                kernel_constants(scene, make_render_params(settings, light_count))),
       m_params(device, sizeof(shared::RenderParams)),
       m_paths(device, uint64_t(m_pool) * sizeof(shared::PathState)),
       m_queues(device, sizeof(shared::Queues)),

@@ -4,10 +4,16 @@
 
 #define BVH_TEXEL_BUFFERS
 #define BVH_ALPHA
-// Set by the host per scene (host/upload.h): false folds the alpha test and the texture lookups
-// away at pipeline creation.
+// Set by the host per scene and render (kernel_constants in host/wavefront.cpp): false folds the
+// code of the feature away at pipeline creation. lavapipe runs both sides of every branch under
+// a mask, so code that no lane takes still costs there unless it is folded.
 layout(constant_id = 0) const bool SCENE_ALPHA_TESTED = true;
 layout(constant_id = 1) const bool SCENE_TEXTURED = true;
+layout(constant_id = 2) const bool RENDER_GUIDED = true;  // the skeleton lobes (RENDER_GUIDE)
+layout(constant_id = 3) const bool SCENE_TRIANGLE_LIGHTS = true;
+layout(constant_id = 4) const bool SCENE_PUNCTUAL_LIGHTS = true;
+layout(constant_id = 5) const bool SCENE_TRANSMISSIVE = true;
+#define TRANSMISSION_ENABLED SCENE_TRANSMISSIVE
 #define TEXTURES_ENABLED SCENE_TEXTURED
 #include "shared/bvh.h"
 #include "shared/direction.h"

@@ -10,7 +10,7 @@
 // the surface or (optionally) is not visible. No lobe at all: the BRDF alone (c = 0).
 GuideLobe guide_at(uint path, SurfaceHit hit, vec3 side_normal, Frame frame) {
     GuideLobe g = guide_lobe_none();
-    if ((params.image.w & RENDER_GUIDE) == 0u) return g;
+    if (!RENDER_GUIDED) return g;
     int node = guide_node(hit.position, side_normal);
     if (node < 0) return g;
     uint lights = params.guide_dims.w;
@@ -129,9 +129,9 @@ Material material_at(SurfaceHit hit, Material untextured) {
 void sample_light(uint path, SurfaceHit hit, Frame frame, vec3 wo_local, Material m,
                   GuideLobe guide, vec3 side_normal, vec3 throughput) {
     Light light = load_light(choose_light(path_random(path, DIM_LIGHT_CHOICE)));
-    LightSample ls = light.info.x == LIGHT_TRIANGLE
-                         ? sample_emissive_triangle(light, hit.position, path_random2(path, DIM_LIGHT_POINT))
-                         : sample_punctual_light(light, hit.position);
+    bool triangle = SCENE_TRIANGLE_LIGHTS && (!SCENE_PUNCTUAL_LIGHTS || light.info.x == LIGHT_TRIANGLE);
+    LightSample ls = triangle ? sample_emissive_triangle(light, hit.position, path_random2(path, DIM_LIGHT_POINT))
+                              : sample_punctual_light(light, hit.position);
     if (max3(ls.value) <= 0.0f) return;
     vec3 wi_local = frame_to_local(frame, ls.wi);
     if (!same_side(ls.wi, side_normal, wi_local)) return;

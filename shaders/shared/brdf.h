@@ -38,6 +38,13 @@
 #include "shared/sampling.h"
 #include "shared/scene_types.h"
 
+// The includer may define TRANSMISSION_ENABLED as a constant (a specialization constant in the
+// kernels) that is false for a scene without transmissive materials: the transmission lobe then
+// folds away.
+#ifndef TRANSMISSION_ENABLED
+#define TRANSMISSION_ENABLED true
+#endif
+
 SHARED_BEGIN
 
 // The smallest GGX alpha: below it the lobe is a mirror that float cannot resolve. Eval, pdf
@@ -98,7 +105,7 @@ SHARED_INLINE BrdfParams brdf_params(Material m) {
     vec3 specular_color = vec3(m.specular.x, m.specular.y, m.specular.z);
     p.dielectric_f0 = min(f0_ior * specular_color, vec3(1.0f)) * m.specular.w;
     p.dielectric_f90 = m.specular.w;
-    p.transmission = clamp(m.transmission.x, 0.0f, 1.0f);
+    p.transmission = TRANSMISSION_ENABLED ? clamp(m.transmission.x, 0.0f, 1.0f) : 0.0f;
     p.eta = ior;
     p.thin_walled = material_thin_walled(m);
     p.refracts = !p.thin_walled && abs(ior - 1.0f) >= BTDF_STRAIGHT_ETA;
@@ -362,7 +369,8 @@ SHARED_INLINE BrdfSample brdf_sample(Material m, vec3 wo, vec3 u) {
     BrdfLobes l = brdf_lobes(p, wo);
     vec2 v = vec2(u.y, u.z);
     if (u.x < l.specular) return brdf_sample_reflection(p, l, wo, v);
-    if (u.x < l.specular + l.transmission) return brdf_sample_transmission(p, l, wo, v);
+    if (TRANSMISSION_ENABLED && u.x < l.specular + l.transmission)
+        return brdf_sample_transmission(p, l, wo, v);
     return brdf_mixture_sample(p, l, wo, sample_cosine_hemisphere(v), true);
 }
 

@@ -57,7 +57,9 @@ const uint ALPHA_RAY_GUIDE = 2u;      // the skeleton lobe's visibility test
 
 // RenderParams.flags
 const uint RENDER_NEE = 1u;
-const uint RENDER_GUIDE = 2u;             // skeleton lobes on (some node guides toward a light)
+// Skeleton lobes on (some node guides toward a light); the kernels see it as the
+// specialization constant RENDER_GUIDED (host/wavefront.cpp): off, the lobes fold away.
+const uint RENDER_GUIDE = 2u;
 const uint RENDER_GUIDE_VISIBILITY = 4u;  // fall back to the BRDF when imp_n is not visible
 
 // PathState.direction.w flags
