@@ -160,7 +160,8 @@ vec2 triangle_uv1(uint triangle, vec2 b) {
 uint material_flags(Material m) { return floatBitsToUint(m.params.w); }
 
 vec2 material_uv1(Material m, uint triangle, vec2 b) {
-    return (material_flags(m) & MATERIAL_TEXCOORD1) != 0u ? triangle_uv1(triangle, b) : vec2(0.0f);
+    bool reads_uv1 = SCENE_TEXTURED && (material_flags(m) & MATERIAL_TEXCOORD1) != 0u;
+    return reads_uv1 ? triangle_uv1(triangle, b) : vec2(0.0f);
 }
 
 // ---- Alpha in traversal -----------------------------------------------------------------------
@@ -230,7 +231,7 @@ vec3 shading_normal_of(uint triangle, vec2 b, Material m, vec2 uv0, vec2 uv1, ve
     vec3 n = interpolate4(s.n0, s.n1, s.n2, b).xyz;
     n = dot(n, n) > 0.0f ? normalize(n) : ng;
     float side = dot(n, ng) < 0.0f ? -1.0f : 1.0f;
-    if (m.textures.w == INVALID_INDEX) return side * n;
+    if (!SCENE_TEXTURED || m.textures.w == INVALID_INDEX) return side * n;
     TriangleTexturing x = texturing[triangle];
     vec4 tangent = interpolate4(x.t0, x.t1, x.t2, b);
     vec3 texel = texture_sample(texture_slots[m.textures.w], uv0, uv1).rgb;

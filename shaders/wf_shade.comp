@@ -79,7 +79,7 @@ LightSample sample_emissive_triangle(Light light, vec3 position, vec2 u) {
     vec2 uv0 = triangle_uv0(light.info.z, b.yz);
     vec2 uv1 = material_uv1(m, light.info.z, b.yz);
     vec3 le = textured_emission(m, uv0, uv1);
-    if ((light.info.y & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) != 0u)
+    if (SCENE_ALPHA_TESTED && (light.info.y & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) != 0u)
         le *= material_coverage(m, material_alpha(m, uv0, uv1));
     ls.pdf = pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance_sq, abs(cos_light));
     if (ls.pdf > 0.0f) ls.value = le / ls.pdf;

@@ -191,7 +191,7 @@ SHARED_INLINE vec3 textured_emission(TEXTURE_PARAM Material m, vec2 uv0, vec2 uv
 // The material's alpha at a surface point: baseColorFactor.a times the texture's alpha (which
 // is linear even in an sRGB texture, so the slot's decoding is skipped).
 SHARED_INLINE float material_alpha(TEXTURE_PARAM Material m, vec2 uv0, vec2 uv1) {
-    if (m.textures.x == INVALID_INDEX) return m.base_color.w;
+    if (!TEXTURES_ENABLED || m.textures.x == INVALID_INDEX) return m.base_color.w;
     TextureSlot s = TEXTURE_SLOT(m.textures.x);
     s.image.w &= ~TEXTURE_SRGB;
     return m.base_color.w * texture_sample(TEXTURE_ARG s, uv0, uv1).w;
