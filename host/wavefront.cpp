@@ -10,8 +10,9 @@ namespace {
 
 using shared::WavefrontPush;
 
-const std::vector<std::string> KERNELS = {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits",
-                                          "wf_shade",  "wf_shadow",     "wf_film"};
+const std::vector<std::string> KERNELS = {"wf_camera",     "wf_queue_args", "wf_intersect",
+                                          "wf_first_hits", "wf_hits",       "wf_emitters",
+                                          "wf_shade",      "wf_shadow",     "wf_film"};
 
 // Storage buffers but for the scene's read-only arrays (the BVH, shading, materials, lights,
 // the images) and a second view of the path state, read through texel buffers, and the
@@ -106,6 +107,7 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
       m_queues(device, sizeof(shared::Queues)),
       m_ray_queue(device, uint64_t(m_pool) * sizeof(uint32_t)),
       m_material_queue(device, uint64_t(m_pool) * sizeof(uint32_t)),
+      m_emitter_queue(device, uint64_t(m_pool) * sizeof(uint32_t)),
       m_shadow_queue(device, uint64_t(m_pool) * sizeof(shared::ShadowRay)),
       m_film(device, settings.width, settings.height) {
     shared::RenderParams params = make_render_params(settings, light_count);
@@ -118,7 +120,7 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
          m_queues.handle(), m_ray_queue.handle(), m_material_queue.handle(),
          m_shadow_queue.handle(), m_film.buffer().handle(), scene.node_grid.handle(),
          scene.importance.handle(), scene.texture_slots.handle(), scene.texels.handle(),
-         scene.texturing.handle(), {}});
+         scene.texturing.handle(), {}, m_emitter_queue.handle()});
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
@@ -127,9 +129,9 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_LIGHTS, *scene.light_texels);
     m_path_texels = make_uint4_view(device, m_paths);
     m_kernels.bind_texel_buffer(shared::BINDING_PATH_TEXELS, *m_path_texels);
-    // Per submission: the camera and at most 6 dispatches per bounce, or the wave's end.
+    // Per submission: the camera and at most 8 dispatches per bounce, or the wave's end.
     if (settings.time_kernels)
-        m_timer = std::make_unique<KernelTimer>(device, 6 * m_settings.bounces_per_submit + 1);
+        m_timer = std::make_unique<KernelTimer>(device, 8 * m_settings.bounces_per_submit + 1);
     // Clear the film and every counter once, before the first sample.
     device.submit_and_wait([&](vk::CommandBuffer cmd) {
         m_film.record_clear(cmd);
@@ -211,9 +213,14 @@ uint32_t Wavefront::record_bounces(vk::CommandBuffer cmd, WavefrontPush push, ui
         trace_shadows(cmd, push);
         dispatch_queue(cmd, "wf_intersect", push, shared::QUEUE_RAY);
         barrier(cmd);
+        // The camera rays' features (they write fields that wf_hits does not touch), misses,
+        // then the emitter hits (before shade overwrites the throughput that they read).
+        if (push.bounce == 0) dispatch_queue(cmd, "wf_first_hits", push, shared::QUEUE_RAY);
         dispatch_queue(cmd, "wf_hits", push, shared::QUEUE_RAY);
+        queue_args(cmd, push, 1u << shared::QUEUE_EMITTER | 1u << shared::QUEUE_MATERIAL);
+        dispatch_queue(cmd, "wf_emitters", push, shared::QUEUE_EMITTER);
         if (push.bounce == m_settings.max_depth) break;
-        queue_args(cmd, push, 1u << shared::QUEUE_MATERIAL);
+        barrier(cmd);
         dispatch_queue(cmd, "wf_shade", push, shared::QUEUE_MATERIAL);
     }
     return end;

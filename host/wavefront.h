@@ -1,9 +1,9 @@
 #pragma once
 // The wavefront path tracer: a bounded pool of paths in buffers and the kernel sequence camera
-// rays, then per bounce intersect -> misses and emitter hits -> shade (sample + NEE) -> shadow
-// rays (traced alongside the next bounce's intersect), then film; linked by queues whose
-// counters live on the device. A wave's bounces go in a few submissions, and the wave ends
-// once no path is left.
+// rays, then per bounce intersect -> (the first hits' features) -> misses, routing the hits ->
+// emitter hits -> shade (sample + NEE) -> shadow rays (traced alongside the next bounce's
+// intersect), then film; linked by queues whose counters live on the device. A wave's bounces
+// go in a few submissions, and the wave ends once no path is left.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -78,7 +78,8 @@ private:
     uint32_t m_light_count;
     uint32_t m_pool;
     Kernels m_kernels;
-    Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_shadow_queue;
+    Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_emitter_queue,
+        m_shadow_queue;
     vk::raii::BufferView m_path_texels{nullptr};
     Film m_film;
     std::unique_ptr<KernelTimer> m_timer;  // null unless settings.time_kernels

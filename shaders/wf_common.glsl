@@ -36,6 +36,7 @@ layout(std430, binding = BINDING_QUEUES) coherent buffer QueueBuffer { Queues qu
 layout(std430, binding = BINDING_RAY_QUEUE) buffer RayQueue { uint ray_queue[]; };
 layout(std430, binding = BINDING_MATERIAL_QUEUE) buffer MaterialQueue { uint material_queue[]; };
 layout(std430, binding = BINDING_SHADOW_QUEUE) buffer ShadowQueue { ShadowRay shadow_queue[]; };
+layout(std430, binding = BINDING_EMITTER_QUEUE) buffer EmitterQueue { uint emitter_queue[]; };
 layout(std430, binding = BINDING_FILM) buffer FilmBuffer { FilmPixel film[]; };
 layout(std430, binding = BINDING_NODE_GRID) readonly buffer NodeGrid { int node_grid[]; };
 layout(std430, binding = BINDING_IMPORTANCE) readonly buffer Importance { vec4 importance[]; };
@@ -124,6 +125,7 @@ vec2 path_random2(uint path, uint dimension) {
 void push_ray(uint path) { ray_queue[atomicAdd(queues.count[QUEUE_RAY], 1u)] = path; }
 void push_material(uint path) { material_queue[atomicAdd(queues.count[QUEUE_MATERIAL], 1u)] = path; }
 void push_shadow(ShadowRay ray) { shadow_queue[atomicAdd(queues.count[QUEUE_SHADOW], 1u)] = ray; }
+void push_emitter(uint path) { emitter_queue[atomicAdd(queues.count[QUEUE_EMITTER], 1u)] = path; }
 
 // The index of this invocation's entry in `queue`, or INVALID_INDEX past its snapshot.
 uint queue_entry(uint queue) {
@@ -280,6 +282,13 @@ int guide_node(vec3 position, vec3 side_normal) {
         if (node >= 0) return node;
     }
     return -1;
+}
+
+// Absorption inside a volume (KHR_materials_volume) along the segment that ends on its surface
+// from inside, by Beer's law.
+vec3 segment_transmittance(SurfaceHit hit, Material m, float distance) {
+    if (hit.front_face || material_thin_walled(m)) return vec3(1.0f);
+    return exp(-m.attenuation.rgb * distance);
 }
 
 // A ray origin off the surface on the side of `side`, far enough to escape self-intersection.

@@ -173,7 +173,7 @@ void main() {
     vec3 shading_normal = hit.front_face ? interpolated : -interpolated;
     Frame frame = frame_from_normal(shading_normal);
     vec3 wo_local = frame_to_local(frame, wo);
-    vec3 throughput = state.throughput.rgb;
+    vec3 throughput = state.throughput.rgb * segment_transmittance(hit, untextured, state.hit.x);
     GuideLobe guide = guide_at(path, hit, side_normal, frame);
 
     if ((params.image.w & RENDER_NEE) != 0u && params.limits.y > 0u)

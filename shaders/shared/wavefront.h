@@ -28,7 +28,8 @@ const uint BINDING_TEXTURE_SLOTS = 14u;  // TextureSlot[] (shared/texture.h)
 const uint BINDING_TEXELS = 15u;         // uniform texel buffer, R8G8B8A8_UNORM: every image
 const uint BINDING_TEXTURING = 16u;      // TriangleTexturing[] (placeholder when unused)
 const uint BINDING_PATH_TEXELS = 17u;    // PathState[] as at BINDING_PATHS, for reading
-const uint BINDING_COUNT = 18u;
+const uint BINDING_EMITTER_QUEUE = 18u;  // uint[] path indices
+const uint BINDING_COUNT = 19u;
 
 const uint WORKGROUP_SIZE = 64u;
 
@@ -36,7 +37,8 @@ const uint WORKGROUP_SIZE = 64u;
 const uint QUEUE_RAY = 0u;
 const uint QUEUE_MATERIAL = 1u;
 const uint QUEUE_SHADOW = 2u;
-const uint QUEUE_COUNT = 3u;
+const uint QUEUE_EMITTER = 3u;  // paths whose ray hit an emissive triangle
+const uint QUEUE_COUNT = 4u;
 
 // Random-number dimensions within one bounce.
 const uint DIM_PIXEL_JITTER = 0u;   // 2 dimensions
@@ -120,7 +122,7 @@ struct ShadowRay {
 struct Queues {
     uvec4 count;
     uvec4 snapshot;
-    uvec4 dispatch[3];
+    uvec4 dispatch[QUEUE_COUNT];
     uvec4 totals;
 };
 
@@ -143,8 +145,9 @@ static_assert(offsetof(RenderParams, guide_origin) == 96 && offsetof(RenderParam
 static_assert(sizeof(WavefrontPush) == 32);
 static_assert(sizeof(PathState) == 16 * PATH_STATE_TEXELS && offsetof(PathState, hit) == 64);
 static_assert(sizeof(ShadowRay) == 48);
-static_assert(sizeof(Queues) == 96 && offsetof(Queues, dispatch) == 32);
-static_assert(offsetof(Queues, totals) == 80);
+static_assert(sizeof(Queues) == 112 && offsetof(Queues, dispatch) == 32);
+static_assert(offsetof(Queues, totals) == 96);
+static_assert(QUEUE_COUNT <= 4, "Queues holds the counts of at most four queues in a uvec4");
 static_assert(sizeof(FilmPixel) == 64);
 }  // namespace vkskel::shared
 #endif

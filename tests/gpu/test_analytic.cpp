@@ -155,11 +155,14 @@ TEST_P(Analytic, PlaneUnderParallelLightWithoutNee) {
     expect_plane_agrees("--width 16 --height 16 --spp 256 --no-nee" + sampling());
 }
 
-// A slab of absorbing, index-matched (ior 1) material filling the view in front of a constant
-// background: each pixel sees background x attenuationColor^(thickness / attenuationDistance)
-// in expectation (Beer's law; Fresnel reflection is below 1e-8 at these angles, though the
-// sampler still picks the reflection lobe now and then, so pixels are noisy).
-TEST(Volume, AbsorptionFollowsBeersLaw) {
+// A slab of absorbing, index-matched (ior 1) material filling the view: each pixel sees what lies
+// behind the slab's front face x attenuationColor^(thickness / attenuationDistance) in
+// expectation (Beer's law; Fresnel reflection is below 1e-8 at these angles, though the sampler
+// still picks the reflection lobe now and then, so pixels are noisy). Behind it, either a
+// constant background of 1 (the absorption of the segment before a surface is shaded) or, with
+// `emitting_back`, its own back face emitting 1 on both sides (the absorption of the segment
+// before an emitter hit seen from inside), with a black background.
+void expect_slab_follows_beers_law(bool emitting_back) {
     const float depth = 0.5f, distance = 0.25f;
     TestScene scene;
     TestMaterial tinted;
@@ -171,17 +174,22 @@ TEST(Volume, AbsorptionFollowsBeersLaw) {
     tinted.base_color = glm::vec3(1.0f);
     tinted.attenuation_color = glm::vec3(0.8f, 0.5f, 0.2f);
     tinted.attenuation_distance = distance;
-    int slab = scene.material(tinted);
+    TestMaterial back = tinted;
+    if (emitting_back) back.emission = glm::vec3(1.0f), back.double_sided = true;
+    int front_material = scene.material(tinted), back_material = scene.material(back);
     float s = 2.0f, z0 = -1.0f, z1 = z0 - depth;
-    scene.quad(slab, {-s, -s, z0}, {s, -s, z0}, {s, s, z0}, {-s, s, z0});  // faces the camera
-    scene.quad(slab, {-s, -s, z1}, {-s, s, z1}, {s, s, z1}, {s, -s, z1});  // faces away
+    // The front faces the camera, the back faces away.
+    scene.quad(front_material, {-s, -s, z0}, {s, -s, z0}, {s, s, z0}, {-s, s, z0});
+    scene.quad(back_material, {-s, -s, z1}, {-s, s, z1}, {s, s, z1}, {s, -s, z1});
     TestCamera camera;
     camera.yfov = 0.1f;
     scene.camera(camera);
     TempDir dir;
     scene.write(dir.file("slab.gltf"));
-    RunResult run = run_vkskel("--scene " + dir.file("slab.gltf") + " --out " + dir.file("out.exr") +
-                               " --quiet --sampling brdf --background 1 --width 8 --height 8 --spp 64");
+    std::string background = emitting_back ? " --background 0" : " --background 1";
+    RunResult run =
+        run_vkskel("--scene " + dir.file("slab.gltf") + " --out " + dir.file("out.exr") +
+                   " --quiet --sampling brdf --width 8 --height 8 --spp 64" + background);
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     Image image = read_exr(dir.file("out.exr"));
     for (int c = 0; c < 3; ++c) {
@@ -195,6 +203,14 @@ TEST(Volume, AbsorptionFollowsBeersLaw) {
             << "channel " << c << " mean " << e.mean << " expected " << expected;
         EXPECT_LT(std::sqrt(e.variance), 0.03 * expected) << "too noisy to test anything";
     }
+}
+
+TEST(Volume, AbsorptionFollowsBeersLaw) {
+    expect_slab_follows_beers_law(false);
+}
+
+TEST(Volume, EmissionSeenFromInsideIsAbsorbedToo) {
+    expect_slab_follows_beers_law(true);
 }
 
 }  // namespace

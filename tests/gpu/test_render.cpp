@@ -94,8 +94,8 @@ TEST(Render, StatsTimeEveryKernel) {
     ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
     ASSERT_TRUE(stats.contains("kernels"));
     double sum = 0;
-    for (const char* kernel : {"wf_camera", "wf_queue_args", "wf_intersect", "wf_hits", "wf_shade",
-                               "wf_shadow", "wf_film"}) {
+    for (const char* kernel : {"wf_camera", "wf_queue_args", "wf_intersect", "wf_first_hits",
+                               "wf_hits", "wf_emitters", "wf_shade", "wf_shadow", "wf_film"}) {
         ASSERT_TRUE(stats["kernels"].contains(kernel)) << kernel;
         EXPECT_GT(stats["kernels"][kernel].get<double>(), 0.0) << kernel;
         sum += stats["kernels"][kernel].get<double>();
