@@ -38,6 +38,10 @@ RenderSettings with_valid_schedule(RenderSettings settings) {
     return settings;
 }
 
+// The most dispatches record_bounces records per bounce: two queue_args, the shadow rays,
+// intersect, the first hits, hits, emitters and shade.
+constexpr uint32_t kDispatchesPerBounce = 8;
+
 uint32_t groups_for(uint32_t items) {
     return (items + shared::WORKGROUP_SIZE - 1) / shared::WORKGROUP_SIZE;
 }
@@ -129,9 +133,10 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_LIGHTS, *scene.light_texels);
     m_path_texels = make_uint4_view(device, m_paths);
     m_kernels.bind_texel_buffer(shared::BINDING_PATH_TEXELS, *m_path_texels);
-    // Per submission: the camera and at most 8 dispatches per bounce, or the wave's end.
+    // Per submission: the camera and the dispatches of its bounces, or the wave's end.
     if (settings.time_kernels)
-        m_timer = std::make_unique<KernelTimer>(device, 8 * m_settings.bounces_per_submit + 1);
+        m_timer = std::make_unique<KernelTimer>(
+            device, kDispatchesPerBounce * m_settings.bounces_per_submit + 1);
     // Clear the film and every counter once, before the first sample.
     device.submit_and_wait([&](vk::CommandBuffer cmd) {
         m_film.record_clear(cmd);

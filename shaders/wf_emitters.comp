@@ -11,10 +11,11 @@ float light_pdf(SurfaceHit hit, float distance, vec3 direction) {
     return pdf_area_to_solid_angle(light.p1.w / light.p0.w, distance * distance, cos_light);
 }
 
-// Emitted radiance (emission times the emissive texture at the hit's uv), MIS-weighted.
+// Emitted radiance (emission times the emissive texture at the hit's uv), MIS-weighted; the
+// hit's triangle is a light (wf_hits queued it for that).
 vec3 emitted(SurfaceHit hit, Material m, PathState state) {
     bool two_sided = (floatBitsToUint(m.params.w) & MATERIAL_DOUBLE_SIDED) != 0u;
-    if (hit.light == INVALID_INDEX || (!hit.front_face && !two_sided)) return vec3(0.0f);
+    if (!hit.front_face && !two_sided) return vec3(0.0f);
     vec3 le = textured_emission(m, hit.uv0, hit.uv1);
     bool specular = (floatBitsToUint(state.direction.w) & PATH_SPECULAR_BOUNCE) != 0u;
     if (specular || (params.image.w & RENDER_NEE) == 0u) return le;
