@@ -43,6 +43,22 @@ Staging make_staging(const Device& device, vk::DeviceSize size) {
     return staging;
 }
 
+// A view of `bytes` of `buffer` from `offset` on (the rest of it for VK_WHOLE_SIZE) as texels
+// of `format`, `texel_bytes` each.
+vk::raii::BufferView make_texel_view(const Device& device, const Buffer& buffer, vk::Format format,
+                                     vk::DeviceSize texel_bytes, vk::DeviceSize offset,
+                                     vk::DeviceSize bytes) {
+    if (bytes == VK_WHOLE_SIZE) bytes = buffer.size() - offset;
+    vk::DeviceSize texels = bytes / texel_bytes;
+    if (texels > device.limits().maxTexelBufferElements)
+        throw Error(device.info().name + ": " + std::to_string(texels) +
+                    " texels exceed maxTexelBufferElements (" +
+                    std::to_string(device.limits().maxTexelBufferElements) +
+                    "); the scene is too large");
+    return vk::raii::BufferView(device.device(),
+                                {{}, buffer.handle(), format, offset, texels * texel_bytes});
+}
+
 }  // namespace
 
 Buffer::Buffer(const Device& device, vk::DeviceSize size) : m_size(std::max<vk::DeviceSize>(size, 16)) {
@@ -86,14 +102,13 @@ void Buffer::download(const Device& device, void* data, vk::DeviceSize bytes) co
     std::memcpy(data, staging.mapped, bytes);
 }
 
-vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer) {
-    vk::DeviceSize texels = buffer.size() / 16;
-    if (texels > device.limits().maxTexelBufferElements)
-        throw Error(device.info().name + ": " + std::to_string(texels) +
-                    " texels exceed maxTexelBufferElements (" +
-                    std::to_string(device.limits().maxTexelBufferElements) + "); the scene is too large");
-    return vk::raii::BufferView(device.device(),
-                                {{}, buffer.handle(), vk::Format::eR32G32B32A32Uint, 0, texels * 16});
+vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer,
+                                     vk::DeviceSize offset, vk::DeviceSize bytes) {
+    return make_texel_view(device, buffer, vk::Format::eR32G32B32A32Uint, 16, offset, bytes);
+}
+
+vk::raii::BufferView make_uint_view(const Device& device, const Buffer& buffer) {
+    return make_texel_view(device, buffer, vk::Format::eR32Uint, 4, 0, VK_WHOLE_SIZE);
 }
 
 }  // namespace vkskel

@@ -41,9 +41,14 @@ private:
     void* m_mapped = nullptr;  // non-null when the memory is host-visible
 };
 
-// A uniform texel buffer view of `buffer` as R32G32B32A32_UINT texels (what the BVH is read
-// through); throws Error past the device's maxTexelBufferElements.
-vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer);
+// A uniform texel buffer view of `buffer` (or of `bytes` of it from `offset` on) as
+// R32G32B32A32_UINT texels (what the BVH is read through); throws Error past the device's
+// maxTexelBufferElements.
+vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer,
+                                     vk::DeviceSize offset = 0,
+                                     vk::DeviceSize bytes = VK_WHOLE_SIZE);
+// The same as R32_UINT texels (what the path queues are read through).
+vk::raii::BufferView make_uint_view(const Device& device, const Buffer& buffer);
 
 // A buffer holding `items` (or 16 zero bytes when empty: Vulkan has no empty buffers).
 template <typename T>

@@ -111,10 +111,18 @@ void Kernels::bind_buffers(const std::vector<vk::Buffer>& buffers) {
     for (auto buffer : buffers) infos.emplace_back(buffer, 0, VK_WHOLE_SIZE);
     std::vector<vk::WriteDescriptorSet> writes;
     for (uint32_t i = 0; i < infos.size(); ++i)
-        if (m_types.at(i) == vk::DescriptorType::eStorageBuffer ||
-            m_types.at(i) == vk::DescriptorType::eUniformBuffer)
+        if (infos[i].buffer && (m_types.at(i) == vk::DescriptorType::eStorageBuffer ||
+                                m_types.at(i) == vk::DescriptorType::eUniformBuffer))
             writes.emplace_back(*m_set, i, 0, 1, m_types.at(i), nullptr, &infos[i]);
     m_device.device().updateDescriptorSets(writes, {});
+}
+
+void Kernels::bind_buffer_range(uint32_t binding, vk::Buffer buffer, vk::DeviceSize offset,
+                                vk::DeviceSize range) {
+    vk::DescriptorBufferInfo info(buffer, offset, range);
+    vk::WriteDescriptorSet write(*m_set, binding, 0, 1, vk::DescriptorType::eStorageBuffer, nullptr,
+                                 &info);
+    m_device.device().updateDescriptorSets(write, {});
 }
 
 void Kernels::bind_texel_buffer(uint32_t binding, vk::BufferView view) {

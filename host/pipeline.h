@@ -26,8 +26,12 @@ public:
     Kernels& operator=(const Kernels&) = delete;
 
     // Points each storage- or uniform-buffer binding i of the set at buffers[i] (whole range);
-    // texel-buffer bindings are skipped (their entry may be null) and set with bind_texel_buffer.
+    // null entries and texel-buffer bindings are skipped (the latter are set with
+    // bind_texel_buffer).
     void bind_buffers(const std::vector<vk::Buffer>& buffers);
+    // Points storage-buffer binding `binding` at bytes [offset, offset + range) of buffer.
+    void bind_buffer_range(uint32_t binding, vk::Buffer buffer, vk::DeviceSize offset,
+                           vk::DeviceSize range);
     void bind_texel_buffer(uint32_t binding, vk::BufferView view);
 
     vk::Pipeline pipeline(const std::string& name) const;

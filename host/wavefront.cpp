@@ -15,9 +15,10 @@ const std::vector<std::string> KERNELS = {"wf_camera",     "wf_queue_args", "wf_
                                           "wf_shade",      "wf_shadow",     "wf_film"};
 
 // Storage buffers but for the scene's read-only arrays (the BVH, shading, materials, lights,
-// the images) and a second view of the path state, read through texel buffers, and the
-// parameters, a uniform buffer: lavapipe reads a storage buffer lane by lane, a texel buffer with
-// vector fetches, a uniform buffer once for all lanes.
+// the images) and second views of the path state, the queues and the film, read through texel
+// buffers, and the parameters, a uniform buffer: lavapipe reads a storage buffer lane by lane, a
+// texel buffer with vector fetches, a uniform buffer once for all lanes. The kernels write
+// through the storage buffers.
 std::vector<vk::DescriptorType> binding_types() {
     std::vector<vk::DescriptorType> types(shared::BINDING_COUNT,
                                           vk::DescriptorType::eStorageBuffer);
@@ -29,6 +30,11 @@ std::vector<vk::DescriptorType> binding_types() {
     types[shared::BINDING_LIGHTS] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_PARAMS] = vk::DescriptorType::eUniformBuffer;
     types[shared::BINDING_PATH_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_SHADOW_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_RAY_QUEUE_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_MATERIAL_QUEUE_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_EMITTER_QUEUE_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_FILM_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
     return types;
 }
 
@@ -52,11 +58,34 @@ uint32_t pool_size(const Device& device, const RenderSettings& settings) {
     uint64_t pixels = uint64_t(settings.width) * settings.height;
     uint64_t range = device.limits().maxStorageBufferRange;
     uint64_t fit = range / std::max(sizeof(shared::PathState), sizeof(shared::ShadowRay));
-    // The path state is also read through a texel buffer, a texel per vec4.
+    // The path state is also read through a texel buffer, a texel per vec4 (the shadow rays,
+    // with fewer, fit then too).
     fit = std::min<uint64_t>(fit,
                              device.limits().maxTexelBufferElements / shared::PATH_STATE_TEXELS);
     uint64_t cap = settings.pool_paths ? settings.pool_paths : (1u << 18);
     return uint32_t(std::min({pixels, fit, cap}));
+}
+
+// The film's pixels in one binding start at a multiple of this, as the storage- and
+// texel-buffer offset alignments require (powers of two, at most 256 bytes).
+uint32_t film_window_alignment(const Device& device) {
+    vk::DeviceSize bytes = std::max(device.limits().minStorageBufferOffsetAlignment,
+                                    device.limits().minTexelBufferOffsetAlignment);
+    return uint32_t((bytes + sizeof(shared::FilmPixel) - 1) / sizeof(shared::FilmPixel));
+}
+
+// The pixels that the kernels see of the film at a time: all of them where the storage-buffer
+// range and the texel-buffer size allow, else a window around each wave (a 2048^2 film is
+// 256 MiB, lavapipe's range 128 MiB), moved as the waves go. A wave's pixels fit in a window
+// of pool + align - 1 from any aligned start, and that fits the limits as the pool does.
+uint32_t film_window(const Device& device, const RenderSettings& settings, uint32_t pool,
+                     uint32_t align) {
+    uint64_t pixels = uint64_t(settings.width) * settings.height;
+    uint64_t fit =
+        std::min<uint64_t>(device.limits().maxStorageBufferRange / sizeof(shared::FilmPixel),
+                           device.limits().maxTexelBufferElements / shared::FILM_PIXEL_TEXELS);
+    bool fits = pixels <= fit && !settings.film_in_windows;
+    return fits ? uint32_t(pixels) : pool + align - 1;
 }
 
 // Makes every earlier shader write (and the counter writes) visible to every later shader
@@ -113,18 +142,32 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
       m_material_queue(device, uint64_t(m_pool) * sizeof(uint32_t)),
       m_emitter_queue(device, uint64_t(m_pool) * sizeof(uint32_t)),
       m_shadow_queue(device, uint64_t(m_pool) * sizeof(shared::ShadowRay)),
-      m_film(device, settings.width, settings.height) {
+      m_film(device, settings.width, settings.height),
+      m_film_align(film_window_alignment(device)),
+      m_film_window(film_window(device, settings, m_pool, m_film_align)) {
     shared::RenderParams params = make_render_params(settings, light_count);
     m_params.upload(device, &params, sizeof params);
     static_assert(shared::BINDING_BVH_NODES == shared::BVH_BINDING_NODES &&
                   shared::BINDING_BVH_TRIANGLES == shared::BVH_BINDING_TRIANGLES);
-    m_kernels.bind_buffers(
-        {scene.bvh_nodes.handle(), scene.bvh_triangles.handle(), m_params.handle(),
-         scene.shading.handle(), scene.materials.handle(), scene.lights.handle(), m_paths.handle(),
-         m_queues.handle(), m_ray_queue.handle(), m_material_queue.handle(),
-         m_shadow_queue.handle(), m_film.buffer().handle(), scene.node_grid.handle(),
-         scene.importance.handle(), scene.texture_slots.handle(), scene.texels.handle(),
-         scene.texturing.handle(), {}, m_emitter_queue.handle()});
+    m_kernels.bind_buffers({scene.bvh_nodes.handle(),
+                            scene.bvh_triangles.handle(),
+                            m_params.handle(),
+                            scene.shading.handle(),
+                            scene.materials.handle(),
+                            scene.lights.handle(),
+                            m_paths.handle(),
+                            m_queues.handle(),
+                            m_ray_queue.handle(),
+                            m_material_queue.handle(),
+                            m_shadow_queue.handle(),
+                            {},
+                            scene.node_grid.handle(),
+                            scene.importance.handle(),
+                            scene.texture_slots.handle(),
+                            scene.texels.handle(),
+                            scene.texturing.handle(),
+                            {},
+                            m_emitter_queue.handle()});
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_NODES, *scene.bvh_node_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_BVH_TRIANGLES, *scene.bvh_triangle_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXELS, *scene.texel_view);
@@ -133,6 +176,15 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_LIGHTS, *scene.light_texels);
     m_path_texels = make_uint4_view(device, m_paths);
     m_kernels.bind_texel_buffer(shared::BINDING_PATH_TEXELS, *m_path_texels);
+    m_shadow_texels = make_uint4_view(device, m_shadow_queue);
+    m_kernels.bind_texel_buffer(shared::BINDING_SHADOW_TEXELS, *m_shadow_texels);
+    m_ray_queue_texels = make_uint_view(device, m_ray_queue);
+    m_kernels.bind_texel_buffer(shared::BINDING_RAY_QUEUE_TEXELS, *m_ray_queue_texels);
+    m_material_queue_texels = make_uint_view(device, m_material_queue);
+    m_kernels.bind_texel_buffer(shared::BINDING_MATERIAL_QUEUE_TEXELS, *m_material_queue_texels);
+    m_emitter_queue_texels = make_uint_view(device, m_emitter_queue);
+    m_kernels.bind_texel_buffer(shared::BINDING_EMITTER_QUEUE_TEXELS, *m_emitter_queue_texels);
+    place_film_window(0, m_film_window);
     // Per submission: the camera and the dispatches of its bounces, or the wave's end.
     if (settings.time_kernels)
         m_timer = std::make_unique<KernelTimer>(
@@ -157,6 +209,8 @@ void Wavefront::render_pixels(uint32_t sample_index, uint32_t first_pixel, uint3
     push.wave_start = first_pixel;
     push.wave_size = std::min({count, m_pool, pixels - first_pixel});
     push.sample_index = sample_index;
+    place_film_window(push.wave_start, push.wave_size);
+    push.film_start = m_film_start;
     // The wave's bounces go in submissions of bounces_per_submit; between them one read of the
     // ray queue's counter tells whether any path is left, so a wave whose paths have all ended
     // does not run the remaining (empty) bounces up to max_depth.
@@ -182,6 +236,23 @@ void Wavefront::submit(const std::function<void(vk::CommandBuffer)>& record) {
                             vk::PipelineStageFlagBits::eHost, {}, to_host, {}, {});
     });
     if (m_timer) m_timer->collect();
+}
+
+// Binds a window of the film that holds the pixels [first, first + count), unless the bound
+// one does (always, when it is the whole film). Submissions wait, so no dispatch is using it.
+void Wavefront::place_film_window(uint32_t first, uint32_t count) {
+    if (*m_film_texels && first >= m_film_start &&
+        uint64_t(first) + count <= uint64_t(m_film_start) + m_film_window)
+        return;
+    uint32_t pixels = m_settings.width * m_settings.height;
+    m_film_start = first - first % m_film_align;
+    vk::DeviceSize bytes =
+        std::min(m_film_window, pixels - m_film_start) * sizeof(shared::FilmPixel);
+    vk::DeviceSize offset = vk::DeviceSize(m_film_start) * sizeof(shared::FilmPixel);
+    m_kernels.bind_buffer_range(shared::BINDING_FILM, m_film.buffer().handle(), offset, bytes);
+    vk::raii::BufferView view = make_uint4_view(m_device, m_film.buffer(), offset, bytes);
+    m_kernels.bind_texel_buffer(shared::BINDING_FILM_TEXELS, *view);
+    m_film_texels = std::move(view);
 }
 
 bool Wavefront::rays_queued() const {

@@ -33,6 +33,8 @@ struct RenderSettings {
     // Bounces per submission: a bound on the work of one submit, and how often the wave checks
     // whether any path is left. The image does not depend on it.
     uint32_t bounces_per_submit = 8;
+    // For tests: the film is bound a window at a time even where all of it would fit.
+    bool film_in_windows = false;
 };
 
 class Wavefront {
@@ -63,6 +65,7 @@ public:
 private:
     void submit(const std::function<void(vk::CommandBuffer)>& record);
     bool rays_queued() const;
+    void place_film_window(uint32_t first, uint32_t count);
     void record_wave_start(vk::CommandBuffer cmd, const shared::WavefrontPush& push);
     uint32_t record_bounces(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t first);
     void trace_shadows(vk::CommandBuffer cmd, shared::WavefrontPush push);
@@ -80,8 +83,13 @@ private:
     Kernels m_kernels;
     Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_emitter_queue,
         m_shadow_queue;
-    vk::raii::BufferView m_path_texels{nullptr};
     Film m_film;
+    vk::raii::BufferView m_path_texels{nullptr}, m_shadow_texels{nullptr},
+        m_ray_queue_texels{nullptr}, m_material_queue_texels{nullptr},
+        m_emitter_queue_texels{nullptr};
+    // The window of the film that the kernels see (all of it unless it is too large).
+    uint32_t m_film_align, m_film_window, m_film_start = 0;
+    vk::raii::BufferView m_film_texels{nullptr};
     std::unique_ptr<KernelTimer> m_timer;  // null unless settings.time_kernels
 };
 

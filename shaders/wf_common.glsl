@@ -33,11 +33,18 @@ layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
 layout(std430, binding = BINDING_PATHS) buffer PathBuffer { PathState paths[]; };
 layout(binding = BINDING_PATH_TEXELS) uniform usamplerBuffer path_texels;
 layout(std430, binding = BINDING_QUEUES) coherent buffer QueueBuffer { Queues queues; };
+// The queues and the film are written through storage buffers and read through texel views of
+// the same bytes.
 layout(std430, binding = BINDING_RAY_QUEUE) buffer RayQueue { uint ray_queue[]; };
+layout(binding = BINDING_RAY_QUEUE_TEXELS) uniform usamplerBuffer ray_queue_texels;
 layout(std430, binding = BINDING_MATERIAL_QUEUE) buffer MaterialQueue { uint material_queue[]; };
+layout(binding = BINDING_MATERIAL_QUEUE_TEXELS) uniform usamplerBuffer material_queue_texels;
 layout(std430, binding = BINDING_SHADOW_QUEUE) buffer ShadowQueue { ShadowRay shadow_queue[]; };
+layout(binding = BINDING_SHADOW_TEXELS) uniform usamplerBuffer shadow_texels;
 layout(std430, binding = BINDING_EMITTER_QUEUE) buffer EmitterQueue { uint emitter_queue[]; };
+layout(binding = BINDING_EMITTER_QUEUE_TEXELS) uniform usamplerBuffer emitter_queue_texels;
 layout(std430, binding = BINDING_FILM) buffer FilmBuffer { FilmPixel film[]; };
+layout(binding = BINDING_FILM_TEXELS) uniform usamplerBuffer film_texels;
 layout(std430, binding = BINDING_NODE_GRID) readonly buffer NodeGrid { int node_grid[]; };
 layout(std430, binding = BINDING_IMPORTANCE) readonly buffer Importance { vec4 importance[]; };
 layout(std430, binding = BINDING_TEXTURE_SLOTS) readonly buffer TextureSlots { TextureSlot texture_slots[]; };
@@ -109,6 +116,23 @@ PathState load_path(uint path) {
     return p;
 }
 
+// Adds to a path's radiance, reading it through the texel view (as load_path) where a `+=` on
+// the storage buffer would load it lane by lane.
+void add_radiance(uint path, vec3 radiance) {
+    vec3 so_far = texel_vec4(path_texels, PATH_STATE_TEXELS * path + 3u).rgb;
+    paths[path].radiance.rgb = so_far + radiance;
+}
+
+// A queued shadow ray, through the texel view of the shadow queue (as load_path).
+ShadowRay load_shadow_ray(uint entry) {
+    uint first = SHADOW_RAY_TEXELS * entry;
+    ShadowRay r;
+    r.origin = texel_vec4(shadow_texels, first);
+    r.direction = texel_vec4(shadow_texels, first + 1u);
+    r.contribution = texel_vec4(shadow_texels, first + 2u);
+    return r;
+}
+
 #include "shared/texture.h"
 
 // The path's pixel, and its random numbers for this bounce.
@@ -131,6 +155,13 @@ void push_emitter(uint path) { emitter_queue[atomicAdd(queues.count[QUEUE_EMITTE
 uint queue_entry(uint queue) {
     uint i = gl_GlobalInvocationID.x;
     return i < queues.snapshot[queue] ? i : INVALID_INDEX;
+}
+
+// The path at `entry` of a path queue (ray, material or emitter), through its texel view.
+uint queued_path(uint queue, uint entry) {
+    if (queue == QUEUE_MATERIAL) return texelFetch(material_queue_texels, int(entry)).x;
+    if (queue == QUEUE_EMITTER) return texelFetch(emitter_queue_texels, int(entry)).x;
+    return texelFetch(ray_queue_texels, int(entry)).x;
 }
 
 BvhRay make_ray(vec3 origin, vec3 direction, float tmax) {

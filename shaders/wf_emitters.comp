@@ -26,10 +26,10 @@ vec3 emitted(SurfaceHit hit, Material m, PathState state) {
 void main() {
     uint entry = queue_entry(QUEUE_EMITTER);
     if (entry == INVALID_INDEX) return;
-    uint path = emitter_queue[entry];
+    uint path = queued_path(QUEUE_EMITTER, entry);
     PathState state = load_path(path);
     Material m;
     SurfaceHit hit = surface_hit(state, m);
     vec3 throughput = state.throughput.rgb * segment_transmittance(hit, m, state.hit.x);
-    paths[path].radiance.rgb += throughput * emitted(hit, m, state);
+    add_radiance(path, throughput * emitted(hit, m, state));
 }

@@ -7,7 +7,7 @@
 void main() {
     uint entry = queue_entry(QUEUE_RAY);
     if (entry == INVALID_INDEX) return;
-    uint path = ray_queue[entry];
+    uint path = queued_path(QUEUE_RAY, entry);
     PathState state = load_path(path);
     if (state.hit.x < 0.0f) return;
     Material m;

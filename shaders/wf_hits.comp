@@ -14,11 +14,11 @@ bool hits_emitter(PathState state) {
 void main() {
     uint entry = queue_entry(QUEUE_RAY);
     if (entry == INVALID_INDEX) return;
-    uint path = ray_queue[entry];
+    uint path = queued_path(QUEUE_RAY, entry);
     PathState state = load_path(path);
     // Escaped: the constant background (not light-sampled, so no MIS weight).
     if (state.hit.x < 0.0f) {
-        paths[path].radiance.rgb += state.throughput.rgb * params.background.rgb;
+        add_radiance(path, state.throughput.rgb * params.background.rgb);
         return;
     }
     if (hits_emitter(state)) push_emitter(path);

@@ -6,7 +6,7 @@
 void main() {
     uint entry = queue_entry(QUEUE_RAY);
     if (entry == INVALID_INDEX) return;
-    uint path = ray_queue[entry];
+    uint path = queued_path(QUEUE_RAY, entry);
     PathState state = load_path(path);
     paths[path].hit = trace_closest(path, state.origin.xyz, state.direction.xyz, FLOAT_MAX);
 }

@@ -162,7 +162,7 @@ bool survives_roulette(uint path, INOUT(vec3) throughput) {
 void main() {
     uint entry = queue_entry(QUEUE_MATERIAL);
     if (entry == INVALID_INDEX) return;
-    uint path = material_queue[entry];
+    uint path = queued_path(QUEUE_MATERIAL, entry);
     PathState state = load_path(path);
     Material untextured;
     SurfaceHit hit = surface_hit(state, untextured);

@@ -6,8 +6,8 @@
 void main() {
     uint entry = queue_entry(QUEUE_SHADOW);
     if (entry == INVALID_INDEX) return;
-    ShadowRay ray = shadow_queue[entry];
+    ShadowRay ray = load_shadow_ray(entry);
     uint path = floatBitsToUint(ray.direction.w);
     if (trace_occluded(path, ALPHA_RAY_SHADOW, ray.origin.xyz, ray.direction.xyz, ray.origin.w)) return;
-    paths[path].radiance.rgb += ray.contribution.rgb;
+    add_radiance(path, ray.contribution.rgb);
 }

@@ -8,7 +8,8 @@
 SHARED_BEGIN
 
 // Descriptor set 0, the same layout for every kernel: a storage buffer per binding but for the
-// scene's read-only arrays, which are uniform texel buffers (R32G32B32A32_UINT views of the
+// scene's read-only arrays and the *_TEXELS views that the kernels read the path state, the
+// queues and the film through, which are uniform texel buffers (R32G32B32A32_UINT views of the
 // same bytes unless said otherwise), and the parameters, a uniform buffer.
 const uint BINDING_BVH_NODES = 0u;       // as BVH_BINDING_NODES in shared/bvh.h
 const uint BINDING_BVH_TRIANGLES = 1u;   // as BVH_BINDING_TRIANGLES
@@ -29,7 +30,14 @@ const uint BINDING_TEXELS = 15u;         // uniform texel buffer, R8G8B8A8_UNORM
 const uint BINDING_TEXTURING = 16u;      // TriangleTexturing[] (placeholder when unused)
 const uint BINDING_PATH_TEXELS = 17u;    // PathState[] as at BINDING_PATHS, for reading
 const uint BINDING_EMITTER_QUEUE = 18u;  // uint[] path indices
-const uint BINDING_COUNT = 19u;
+const uint BINDING_SHADOW_TEXELS = 19u;  // ShadowRay[] as at BINDING_SHADOW_QUEUE, for reading
+// The path queues as at BINDING_RAY_QUEUE, _MATERIAL_QUEUE and _EMITTER_QUEUE, for reading
+// (R32_UINT views).
+const uint BINDING_RAY_QUEUE_TEXELS = 20u;
+const uint BINDING_MATERIAL_QUEUE_TEXELS = 21u;
+const uint BINDING_EMITTER_QUEUE_TEXELS = 22u;
+const uint BINDING_FILM_TEXELS = 23u;  // FilmPixel[] as at BINDING_FILM, for reading
+const uint BINDING_COUNT = 24u;
 
 const uint WORKGROUP_SIZE = 64u;
 
@@ -89,7 +97,7 @@ struct WavefrontPush {
     uint sample_index;
     uint bounce;
     uint queue_mask;        // queue_args: the queues to snapshot and reset
-    uint pad0;
+    uint film_start;        // the pixel at the start of the film's bound window
     uint pad1;
     uint pad2;
 };
@@ -113,6 +121,8 @@ struct ShadowRay {
     vec4 direction;         // xyz unit, w = bits(path index)
     vec4 contribution;      // rgb, w unused
 };
+// A ShadowRay in 16-byte texels, for the kernels' texel-buffer view of the shadow queue.
+const uint SHADOW_RAY_TEXELS = 3u;
 
 // Queue counters: count is pushed to by producers; snapshot is what consumers read
 // (taken, and count reset, by the queue_args kernel between stages); dispatch holds the
@@ -133,6 +143,8 @@ struct FilmPixel {
     vec4 albedo;            // rgb sum, w = depth sum
     vec4 normal;            // xyz sum, w = the last sample's skeleton node + 1 (0: none)
 };
+// A FilmPixel in 16-byte texels, for the kernels' texel-buffer view of the film.
+const uint FILM_PIXEL_TEXELS = 4u;
 
 SHARED_END
 
@@ -144,11 +156,11 @@ static_assert(offsetof(RenderParams, background) == 160);
 static_assert(offsetof(RenderParams, guide_origin) == 96 && offsetof(RenderParams, guide_weights) == 144);
 static_assert(sizeof(WavefrontPush) == 32);
 static_assert(sizeof(PathState) == 16 * PATH_STATE_TEXELS && offsetof(PathState, hit) == 64);
-static_assert(sizeof(ShadowRay) == 48);
+static_assert(sizeof(ShadowRay) == 16 * SHADOW_RAY_TEXELS);
 static_assert(sizeof(Queues) == 112 && offsetof(Queues, dispatch) == 32);
 static_assert(offsetof(Queues, totals) == 96);
 static_assert(QUEUE_COUNT <= 4, "Queues holds the counts of at most four queues in a uvec4");
-static_assert(sizeof(FilmPixel) == 64);
+static_assert(sizeof(FilmPixel) == 16 * FILM_PIXEL_TEXELS);
 }  // namespace vkskel::shared
 #endif
 

@@ -106,6 +106,7 @@ struct RenderOptions {
     glm::vec3 background{0.0f};
     uint32_t pool_paths = 0;  // the wavefront's schedule: as RenderSettings
     uint32_t bounces_per_submit = 8;
+    bool film_in_windows = false;
 };
 
 // Renders `scene` from `camera` as vkskel does, BRDF sampling; fails the test on a validation
@@ -125,6 +126,7 @@ inline Image render_in_process(const Scene& scene, const Camera& camera,
     settings.background = options.background;
     settings.pool_paths = options.pool_paths;
     settings.bounces_per_submit = options.bounces_per_submit;
+    settings.film_in_windows = options.film_in_windows;
     settings.camera = camera;
     Image image;
     {
