@@ -13,7 +13,7 @@ const char* kernel_name(BvhBinding binding) {
 std::vector<vk::DescriptorType> binding_types(BvhBinding binding) {
     auto bvh = binding == BvhBinding::texel ? vk::DescriptorType::eUniformTexelBuffer
                                             : vk::DescriptorType::eStorageBuffer;
-    return {bvh, bvh, vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer};
+    return {bvh, bvh, bvh, vk::DescriptorType::eStorageBuffer};
 }
 
 }  // namespace
@@ -35,6 +35,11 @@ std::vector<shared::BvhHit> BvhTracer::trace(const std::vector<shared::BvhRay>& 
     Buffer ray_buffer = make_buffer(m_device, rays);
     Buffer hit_buffer(m_device, rays.size() * sizeof(shared::BvhHit));
     m_kernels.bind_buffers({m_nodes.handle(), m_triangles.handle(), ray_buffer.handle(), hit_buffer.handle()});
+    vk::raii::BufferView ray_texels{nullptr};
+    if (m_binding == BvhBinding::texel) {
+        ray_texels = make_uint4_view(m_device, ray_buffer);
+        m_kernels.bind_texel_buffer(shared::BVH_TRACE_BINDING_RAYS, *ray_texels);
+    }
     shared::BvhTracePush push{uint32_t(rays.size())};
     auto start = std::chrono::steady_clock::now();
     m_device.submit_and_wait([&](vk::CommandBuffer cmd) {

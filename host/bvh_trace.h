@@ -9,8 +9,8 @@
 
 namespace vkskel {
 
-// How the kernel reads the BVH: uniform texel buffers (what the wavefront uses) or storage
-// buffers (for comparison).
+// How the kernel reads the BVH and the rays: uniform texel buffers (as the wavefront reads the
+// BVH and its paths) or storage buffers (for comparison).
 enum class BvhBinding { texel, storage };
 
 class BvhTracer {

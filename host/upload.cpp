@@ -1,6 +1,9 @@
 #include "host/upload.h"
 
 #include <algorithm>
+#include <string>
+
+#include "host/error.h"
 
 namespace vkskel {
 namespace {
@@ -12,6 +15,16 @@ vk::raii::BufferView make_rgba8_view(const Device& device, const Buffer& texels)
     return vk::raii::BufferView(
         device.device(),
         {{}, texels.handle(), vk::Format::eR8G8B8A8Unorm, 0, texels.size() / 4 * 4});
+}
+
+// The node grid is read through one R32_UINT texel buffer, a texel per voxel.
+void check_node_grid_capacity(const Guide& guide, const Device& device) {
+    uint64_t max_texels = device.limits().maxTexelBufferElements;
+    if (guide.node_grid.size() <= max_texels) return;
+    throw Error("the skeleton's node grid has " + std::to_string(guide.node_grid.size()) +
+                " voxels, more than " + device.info().name +
+                " can read from one texel buffer (maxTexelBufferElements " +
+                std::to_string(max_texels) + "): use fewer --voxels");
 }
 
 }  // namespace
@@ -30,8 +43,11 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.shading_texels = make_uint4_view(device, buffers.shading);
     buffers.material_texels = make_uint4_view(device, buffers.materials);
     buffers.light_texels = make_uint4_view(device, buffers.lights);
+    if (guide) check_node_grid_capacity(*guide, device);
     buffers.node_grid = make_buffer(device, guide ? guide->node_grid : std::vector<int32_t>{});
     buffers.importance = make_buffer(device, guide ? guide->importance : std::vector<glm::vec4>{});
+    buffers.node_grid_texels = make_uint_view(device, buffers.node_grid);
+    buffers.importance_texels = make_uint4_view(device, buffers.importance);
     buffers.textured = !gpu.texture_slots.empty();
     buffers.alpha_tested = std::any_of(bvh.triangles.begin(), bvh.triangles.end(), [](const auto& t) {
         return (glm::floatBitsToUint(t.v0.w) & shared::BVH_TRIANGLE_ALPHA) != 0u;
@@ -47,6 +63,8 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.texels = make_buffer(device, gpu.texels);
     buffers.texel_view = make_rgba8_view(device, buffers.texels);
     buffers.texturing = make_buffer(device, gpu.texturing);
+    buffers.texture_slot_texels = make_uint4_view(device, buffers.texture_slots);
+    buffers.texturing_texels = make_uint4_view(device, buffers.texturing);
     return buffers;
 }
 

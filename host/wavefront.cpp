@@ -15,10 +15,11 @@ const std::vector<std::string> KERNELS = {"wf_camera",     "wf_queue_args", "wf_
                                           "wf_shade",      "wf_shadow",     "wf_film"};
 
 // Storage buffers but for the scene's read-only arrays (the BVH, shading, materials, lights,
-// the images) and second views of the path state, the queues and the film, read through texel
-// buffers, and the parameters, a uniform buffer: lavapipe reads a storage buffer lane by lane, a
-// texel buffer with vector fetches, a uniform buffer once for all lanes. The kernels write
-// through the storage buffers.
+// the skeleton's node grid and importance points, the images and their slots, the texturing)
+// and second views of the path state, the queues and the film, read through texel buffers,
+// and the parameters, a uniform buffer: lavapipe reads a storage buffer lane by lane, a texel
+// buffer with vector fetches, a uniform buffer once for all lanes. The kernels write through
+// the storage buffers.
 std::vector<vk::DescriptorType> binding_types() {
     std::vector<vk::DescriptorType> types(shared::BINDING_COUNT,
                                           vk::DescriptorType::eStorageBuffer);
@@ -28,6 +29,10 @@ std::vector<vk::DescriptorType> binding_types() {
     types[shared::BINDING_SHADING] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_MATERIALS] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_LIGHTS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_NODE_GRID] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_IMPORTANCE] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_TEXTURE_SLOTS] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::BINDING_TEXTURING] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_PARAMS] = vk::DescriptorType::eUniformBuffer;
     types[shared::BINDING_PATH_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
     types[shared::BINDING_SHADOW_TEXELS] = vk::DescriptorType::eUniformTexelBuffer;
@@ -174,6 +179,10 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_SHADING, *scene.shading_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_MATERIALS, *scene.material_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_LIGHTS, *scene.light_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_NODE_GRID, *scene.node_grid_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_IMPORTANCE, *scene.importance_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_TEXTURE_SLOTS, *scene.texture_slot_texels);
+    m_kernels.bind_texel_buffer(shared::BINDING_TEXTURING, *scene.texturing_texels);
     m_path_texels = make_uint4_view(device, m_paths);
     m_kernels.bind_texel_buffer(shared::BINDING_PATH_TEXELS, *m_path_texels);
     m_shadow_texels = make_uint4_view(device, m_shadow_queue);

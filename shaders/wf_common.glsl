@@ -45,11 +45,11 @@ layout(std430, binding = BINDING_EMITTER_QUEUE) buffer EmitterQueue { uint emitt
 layout(binding = BINDING_EMITTER_QUEUE_TEXELS) uniform usamplerBuffer emitter_queue_texels;
 layout(std430, binding = BINDING_FILM) buffer FilmBuffer { FilmPixel film[]; };
 layout(binding = BINDING_FILM_TEXELS) uniform usamplerBuffer film_texels;
-layout(std430, binding = BINDING_NODE_GRID) readonly buffer NodeGrid { int node_grid[]; };
-layout(std430, binding = BINDING_IMPORTANCE) readonly buffer Importance { vec4 importance[]; };
-layout(std430, binding = BINDING_TEXTURE_SLOTS) readonly buffer TextureSlots { TextureSlot texture_slots[]; };
+layout(binding = BINDING_NODE_GRID) uniform usamplerBuffer node_grid_texels;  // R32_UINT
+layout(binding = BINDING_IMPORTANCE) uniform usamplerBuffer importance_texels;
+layout(binding = BINDING_TEXTURE_SLOTS) uniform usamplerBuffer texture_slot_texels;
 layout(binding = BINDING_TEXELS) uniform samplerBuffer texture_texels;
-layout(std430, binding = BINDING_TEXTURING) readonly buffer Texturing { TriangleTexturing texturing[]; };
+layout(binding = BINDING_TEXTURING) uniform usamplerBuffer texturing_texels;
 
 // The scene's read-only arrays and the path state, a 16-byte texel per vec4 member (the
 // *_TEXELS constants of shared/scene_types.h and shared/wavefront.h, asserted against sizeof).
@@ -99,6 +99,26 @@ Light load_light(uint index) {
 }
 // The cumulative choice probability up to and including a light (its p2.w).
 float light_cdf(uint index) { return texel_vec4(light_texels, LIGHT_TEXELS * index + 2u).w; }
+
+TextureSlot load_texture_slot(uint index) {
+    uint first = TEXTURE_SLOT_TEXELS * index;
+    TextureSlot t;
+    t.image = texelFetch(texture_slot_texels, int(first));
+    t.transform_u = texel_vec4(texture_slot_texels, first + 1u);
+    t.transform_v = texel_vec4(texture_slot_texels, first + 2u);
+    return t;
+}
+
+TriangleTexturing load_texturing(uint triangle) {
+    uint first = TRIANGLE_TEXTURING_TEXELS * triangle;
+    TriangleTexturing t;
+    t.t0 = texel_vec4(texturing_texels, first);
+    t.t1 = texel_vec4(texturing_texels, first + 1u);
+    t.t2 = texel_vec4(texturing_texels, first + 2u);
+    t.uv1_01 = texel_vec4(texturing_texels, first + 3u);
+    t.uv1_2 = texel_vec4(texturing_texels, first + 4u);
+    return t;
+}
 
 // A path's state as the kernels before this one left it, through the texel view of the paths
 // buffer (the kernels write it through the storage buffer; each dispatch's barrier makes the
@@ -186,8 +206,10 @@ vec2 triangle_uv0(uint triangle, vec2 b) {
 
 // TEXCOORD_1, for materials with MATERIAL_TEXCOORD1 (the array is a placeholder otherwise).
 vec2 triangle_uv1(uint triangle, vec2 b) {
-    return interpolate2(texturing[triangle].uv1_01.xy, texturing[triangle].uv1_01.zw,
-                        texturing[triangle].uv1_2.xy, b);
+    uint first = TRIANGLE_TEXTURING_TEXELS * triangle;
+    vec4 uv1_01 = texel_vec4(texturing_texels, first + 3u);
+    vec4 uv1_2 = texel_vec4(texturing_texels, first + 4u);
+    return interpolate2(uv1_01.xy, uv1_01.zw, uv1_2.xy, b);
 }
 
 uint material_flags(Material m) { return floatBitsToUint(m.params.w); }
@@ -265,9 +287,9 @@ vec3 shading_normal_of(uint triangle, vec2 b, Material m, vec2 uv0, vec2 uv1, ve
     n = dot(n, n) > 0.0f ? normalize(n) : ng;
     float side = dot(n, ng) < 0.0f ? -1.0f : 1.0f;
     if (!SCENE_TEXTURED || m.textures.w == INVALID_INDEX) return side * n;
-    TriangleTexturing x = texturing[triangle];
+    TriangleTexturing x = load_texturing(triangle);
     vec4 tangent = interpolate4(x.t0, x.t1, x.t2, b);
-    vec3 texel = texture_sample(texture_slots[m.textures.w], uv0, uv1).rgb;
+    vec3 texel = texture_sample(load_texture_slot(m.textures.w), uv0, uv1).rgb;
     vec3 mapped = normal_mapped(n, tangent, texel, m.emission.w);
     return side * (side * dot(mapped, ng) >= TEXTURE_MIN_NORMAL_COS ? mapped : n);
 }
@@ -309,7 +331,8 @@ int guide_node(vec3 position, vec3 side_normal) {
         vec3 p = position + (0.5f * float(step) * voxel) * side_normal;
         ivec3 v = ivec3(floor((p - params.guide_origin.xyz) / voxel));
         if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(params.guide_dims.xyz)))) return -1;
-        int node = node_grid[uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z))];
+        uint voxel_index = uint(v.x) + params.guide_dims.x * (uint(v.y) + params.guide_dims.y * uint(v.z));
+        int node = int(texelFetch(node_grid_texels, int(voxel_index)).x);
         if (node >= 0) return node;
     }
     return -1;

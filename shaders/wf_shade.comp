@@ -15,7 +15,7 @@ GuideLobe guide_at(uint path, SurfaceHit hit, vec3 side_normal, Frame frame) {
     if (node < 0) return g;
     uint lights = params.guide_dims.w;
     for (uint l = 0u; l < lights; ++l) {
-        vec4 point = importance[uint(node) * lights + l];
+        vec4 point = texel_vec4(importance_texels, uint(node) * lights + l);
         vec3 to = point.xyz - hit.position;
         if (point.w == 0.0f || dot(to, side_normal) <= 0.0f) continue;
         vec3 origin = offset_origin(hit.position, hit.geometric_normal, to);

@@ -81,9 +81,10 @@ const float BVH_SLAB_SLACK = 1.0000004f;
 // BvhTriangle.v0.w bits: the triangle takes the alpha test (see above).
 const uint BVH_TRIANGLE_ALPHA = 1u;
 
-// A node and a triangle in 16-byte texels, for the texel-buffer views of them.
+// A node, a triangle and a ray in 16-byte texels, for the texel-buffer views of them.
 const uint BVH_NODE_TEXELS = 3u;
 const uint BVH_TRIANGLE_TEXELS = 3u;
+const uint BVH_RAY_TEXELS = 2u;
 
 // Four children: quantised bounds and what they are (see "Layout" above).
 struct BvhNode {
@@ -507,7 +508,7 @@ static_assert(offsetof(BvhNode, exponents) == 12 && offsetof(BvhNode, lo) == 16)
 static_assert(offsetof(BvhNode, hi) == 32);
 static_assert(sizeof(BvhTriangle) == 16 * BVH_TRIANGLE_TEXELS);
 static_assert(offsetof(BvhTriangle, v1) == 16 && offsetof(BvhTriangle, v2) == 32);
-static_assert(sizeof(BvhRay) == 32);
+static_assert(sizeof(BvhRay) == 16 * BVH_RAY_TEXELS);
 static_assert(offsetof(BvhRay, tmin) == 12 && offsetof(BvhRay, direction) == 16);
 static_assert(offsetof(BvhRay, tmax) == 28);
 static_assert(sizeof(BvhHit) == 16);

@@ -51,8 +51,8 @@ struct TriangleShading {
 };
 
 // What texturing needs beyond TriangleShading, in BVH triangle order: tangents for normal
-// maps and the second uv set. A separate array (each storage buffer has its own size limit,
-// 128 MiB on lavapipe) read only for materials with a normal texture or MATERIAL_TEXCOORD1;
+// maps and the second uv set. A separate array (each texel buffer has its own size limit,
+// 2^27 texels on lavapipe) read only for materials with a normal texture or MATERIAL_TEXCOORD1;
 // empty (a placeholder) when no material needs it.
 struct TriangleTexturing {
     vec4 t0;              // xyz vertex tangents (world space, unit), w = bitangent sign (+-1)
@@ -87,6 +87,8 @@ struct Light {
 const uint MATERIAL_TEXELS = 8u;
 const uint TRIANGLE_SHADING_TEXELS = 5u;
 const uint LIGHT_TEXELS = 5u;
+const uint TEXTURE_SLOT_TEXELS = 3u;
+const uint TRIANGLE_TEXTURING_TEXELS = 5u;
 
 SHARED_END
 
@@ -96,10 +98,12 @@ namespace vkskel::shared {
 static_assert(sizeof(Material) == 16 * MATERIAL_TEXELS);
 static_assert(offsetof(Material, emission) == 16 && offsetof(Material, params) == 48);
 static_assert(offsetof(Material, transmission) == 64 && offsetof(Material, textures) == 96);
-static_assert(sizeof(TextureSlot) == 48 && offsetof(TextureSlot, transform_v) == 32);
+static_assert(sizeof(TextureSlot) == 16 * TEXTURE_SLOT_TEXELS);
+static_assert(offsetof(TextureSlot, transform_v) == 32);
 static_assert(sizeof(TriangleShading) == 16 * TRIANGLE_SHADING_TEXELS);
 static_assert(offsetof(TriangleShading, uv01) == 48 && offsetof(TriangleShading, uv2_ids) == 64);
-static_assert(sizeof(TriangleTexturing) == 80 && offsetof(TriangleTexturing, uv1_01) == 48);
+static_assert(sizeof(TriangleTexturing) == 16 * TRIANGLE_TEXTURING_TEXELS);
+static_assert(offsetof(TriangleTexturing, uv1_01) == 48);
 static_assert(sizeof(Light) == 16 * LIGHT_TEXELS);
 static_assert(offsetof(Light, radiance) == 48 && offsetof(Light, info) == 64);
 }  // namespace vkskel::shared

@@ -13,7 +13,7 @@
 // Access. Functions take the textures as their first parameter through TEXTURE_PARAM, passed
 // on with TEXTURE_ARG, and read them through TEXTURE_SLOT(i) / TEXTURE_TEXEL(i):
 //   - C++:  a TextureView (slots and RGBA8 bytes, e.g. a std::vector's data()).
-//   - GLSL: the includer declares `TextureSlot texture_slots[]` (a storage buffer) and
+//   - GLSL: the includer declares `TextureSlot load_texture_slot(uint i)` and
 //           `uniform samplerBuffer texture_texels` (an R8G8B8A8_UNORM texel buffer view)
 //           before including this header.
 #ifndef VKSKEL_SHARED_TEXTURE_H
@@ -64,7 +64,7 @@ inline vec4 texture_unorm_texel(const TextureView& textures, uint i) {
 #else
 #define TEXTURE_PARAM
 #define TEXTURE_ARG
-#define TEXTURE_SLOT(i) texture_slots[i]
+#define TEXTURE_SLOT(i) load_texture_slot(i)
 #define TEXTURE_TEXEL(i) texelFetch(texture_texels, int(i))
 #endif
 

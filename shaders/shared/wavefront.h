@@ -23,7 +23,7 @@ const uint BINDING_RAY_QUEUE = 8u;       // uint[] path indices
 const uint BINDING_MATERIAL_QUEUE = 9u;  // uint[] path indices
 const uint BINDING_SHADOW_QUEUE = 10u;   // ShadowRay[]
 const uint BINDING_FILM = 11u;           // FilmPixel[]
-const uint BINDING_NODE_GRID = 12u;      // int[] per voxel: nearest skeleton node, or -1
+const uint BINDING_NODE_GRID = 12u;      // R32_UINT, per voxel: nearest skeleton node, or -1
 const uint BINDING_IMPORTANCE = 13u;     // vec4[] per (node, guided light): xyz point, w = valid
 const uint BINDING_TEXTURE_SLOTS = 14u;  // TextureSlot[] (shared/texture.h)
 const uint BINDING_TEXELS = 15u;         // uniform texel buffer, R8G8B8A8_UNORM: every image
