@@ -183,16 +183,11 @@ Wavefront::Wavefront(const Device& device, const SceneBuffers& scene, uint32_t l
     m_kernels.bind_texel_buffer(shared::BINDING_IMPORTANCE, *scene.importance_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXTURE_SLOTS, *scene.texture_slot_texels);
     m_kernels.bind_texel_buffer(shared::BINDING_TEXTURING, *scene.texturing_texels);
-    m_path_texels = make_uint4_view(device, m_paths);
-    m_kernels.bind_texel_buffer(shared::BINDING_PATH_TEXELS, *m_path_texels);
-    m_shadow_texels = make_uint4_view(device, m_shadow_queue);
-    m_kernels.bind_texel_buffer(shared::BINDING_SHADOW_TEXELS, *m_shadow_texels);
-    m_ray_queue_texels = make_uint_view(device, m_ray_queue);
-    m_kernels.bind_texel_buffer(shared::BINDING_RAY_QUEUE_TEXELS, *m_ray_queue_texels);
-    m_material_queue_texels = make_uint_view(device, m_material_queue);
-    m_kernels.bind_texel_buffer(shared::BINDING_MATERIAL_QUEUE_TEXELS, *m_material_queue_texels);
-    m_emitter_queue_texels = make_uint_view(device, m_emitter_queue);
-    m_kernels.bind_texel_buffer(shared::BINDING_EMITTER_QUEUE_TEXELS, *m_emitter_queue_texels);
+    bind_read_view(shared::BINDING_PATH_TEXELS, make_uint4_view(device, m_paths));
+    bind_read_view(shared::BINDING_SHADOW_TEXELS, make_uint4_view(device, m_shadow_queue));
+    bind_read_view(shared::BINDING_RAY_QUEUE_TEXELS, make_uint_view(device, m_ray_queue));
+    bind_read_view(shared::BINDING_MATERIAL_QUEUE_TEXELS, make_uint_view(device, m_material_queue));
+    bind_read_view(shared::BINDING_EMITTER_QUEUE_TEXELS, make_uint_view(device, m_emitter_queue));
     place_film_window(0, m_film_window);
     // Per submission: the camera and the dispatches of its bounces, or the wave's end.
     if (settings.time_kernels)
@@ -245,6 +240,13 @@ void Wavefront::submit(const std::function<void(vk::CommandBuffer)>& record) {
                             vk::PipelineStageFlagBits::eHost, {}, to_host, {}, {});
     });
     if (m_timer) m_timer->collect();
+}
+
+// Binds the texel view through which the kernels read one of the wavefront's own buffers, and
+// keeps it for the wavefront's lifetime.
+void Wavefront::bind_read_view(uint32_t binding, vk::raii::BufferView view) {
+    m_kernels.bind_texel_buffer(binding, *view);
+    m_read_views.push_back(std::move(view));
 }
 
 // Binds a window of the film that holds the pixels [first, first + count), unless the bound

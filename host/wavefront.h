@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "host/buffer.h"
 #include "host/film.h"
@@ -65,6 +66,7 @@ public:
 private:
     void submit(const std::function<void(vk::CommandBuffer)>& record);
     bool rays_queued() const;
+    void bind_read_view(uint32_t binding, vk::raii::BufferView view);
     void place_film_window(uint32_t first, uint32_t count);
     void record_wave_start(vk::CommandBuffer cmd, const shared::WavefrontPush& push);
     uint32_t record_bounces(vk::CommandBuffer cmd, shared::WavefrontPush push, uint32_t first);
@@ -84,9 +86,7 @@ private:
     Buffer m_params, m_paths, m_queues, m_ray_queue, m_material_queue, m_emitter_queue,
         m_shadow_queue;
     Film m_film;
-    vk::raii::BufferView m_path_texels{nullptr}, m_shadow_texels{nullptr},
-        m_ray_queue_texels{nullptr}, m_material_queue_texels{nullptr},
-        m_emitter_queue_texels{nullptr};
+    std::vector<vk::raii::BufferView> m_read_views;  // of the paths and the queues
     // The window of the film that the kernels see (all of it unless it is too large).
     uint32_t m_film_align, m_film_window, m_film_start = 0;
     vk::raii::BufferView m_film_texels{nullptr};
