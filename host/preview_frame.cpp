@@ -2,14 +2,38 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "host/error.h"
 #include "shared/preview.h"
+#include "shared/wavefront.h"
 
 namespace vkskel {
 namespace {
 
 const char* KERNEL = "preview_tonemap";
+
+// The kernel's bindings: the film and the overlay through texel views (a film may be larger
+// than one storage-buffer binding), its pixels and text band as storage buffers.
+std::vector<vk::DescriptorType> binding_types() {
+    std::vector<vk::DescriptorType> types(shared::PREVIEW_BINDING_COUNT,
+                                          vk::DescriptorType::eStorageBuffer);
+    types[shared::PREVIEW_BINDING_FILM] = vk::DescriptorType::eUniformTexelBuffer;
+    types[shared::PREVIEW_BINDING_OVERLAY] = vk::DescriptorType::eUniformTexelBuffer;
+    return types;
+}
+
+// Refuses a film larger than the kernel's bindings can hold: 4 film texels and one 32-bit
+// word of pixels and of text per pixel (the text's first word is its row count).
+void check_film_size(const Device& device, const Film& film) {
+    const vk::PhysicalDeviceLimits& limits = device.limits();
+    uint64_t most = std::min<uint64_t>(limits.maxTexelBufferElements / shared::FILM_PIXEL_TEXELS,
+                                       limits.maxStorageBufferRange / sizeof(uint32_t) - 1);
+    if (uint64_t(film.width()) * film.height() > most)
+        throw Error("preview: a " + std::to_string(film.width()) + " x " +
+                    std::to_string(film.height()) + " window has more pixels than " +
+                    device.info().name + " can show at once (" + std::to_string(most) + ")");
+}
 
 // The layout change of a swapchain image around the copy.
 void transition(vk::CommandBuffer cmd, vk::Image image, vk::ImageLayout from, vk::ImageLayout to,
@@ -24,8 +48,7 @@ void transition(vk::CommandBuffer cmd, vk::Image image, vk::ImageLayout from, vk
 }  // namespace
 
 FramePresenter::FramePresenter(const Device& device)
-    : m_device(device),
-      m_kernels(device, {KERNEL}, shared::PREVIEW_BINDING_COUNT, sizeof(shared::PreviewPush)) {
+    : m_device(device), m_kernels(device, {KERNEL}, binding_types(), sizeof(shared::PreviewPush)) {
     m_pool = vk::raii::CommandPool(
         device.device(),
         {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, device.queue_family()});
@@ -77,20 +100,20 @@ bool FramePresenter::overlay_fits(const Film& film) const {
 }
 
 // Points the kernel at the film and (re)sizes the pixel and text buffers for it; the overlay's
-// binding gets a buffer of one pixel until there is an overlay.
+// binding gets a buffer of one pixel until there is an overlay. Views are made anew for every
+// frame (a new film's buffer may have the handle of the one that went before).
 void FramePresenter::bind(const Film& film, size_t text_uints) {
+    check_film_size(m_device, film);
     vk::DeviceSize pixel_bytes = vk::DeviceSize(film.width()) * film.height() * sizeof(uint32_t);
     vk::DeviceSize text_bytes = text_uints * sizeof(uint32_t);
     if (m_overlay.size() == 0) m_overlay = Buffer(m_device, sizeof(shared::OverlayPixel));
-    bool resized = m_pixels.size() < pixel_bytes || m_text.size() < text_bytes;
-    if (!resized && m_bound_film == film.buffer().handle() && m_bound_overlay == m_overlay.handle())
-        return;
     if (m_pixels.size() < pixel_bytes) m_pixels = Buffer(m_device, pixel_bytes);
     if (m_text.size() < text_bytes) m_text = Buffer(m_device, text_bytes);
-    m_kernels.bind_buffers(
-        {film.buffer().handle(), m_pixels.handle(), m_text.handle(), m_overlay.handle()});
-    m_bound_film = film.buffer().handle();
-    m_bound_overlay = m_overlay.handle();
+    m_film_view = make_uint4_view(m_device, film.buffer());
+    m_overlay_view = make_uint_view(m_device, m_overlay);
+    m_kernels.bind_buffers({nullptr, m_pixels.handle(), m_text.handle(), nullptr});
+    m_kernels.bind_texel_buffer(shared::PREVIEW_BINDING_FILM, *m_film_view);
+    m_kernels.bind_texel_buffer(shared::PREVIEW_BINDING_OVERLAY, *m_overlay_view);
 }
 
 FramePresenter::Shown FramePresenter::show(Swapchain& swapchain, const Film& film,

@@ -47,9 +47,9 @@ private:
     const Device& m_device;
     Kernels m_kernels;
     Buffer m_pixels, m_text, m_overlay;
+    vk::raii::BufferView m_film_view{nullptr}, m_overlay_view{nullptr};
     size_t m_overlay_pixels = 0;  // 0: no overlay
     uint32_t m_shown_width = 0, m_shown_height = 0, m_shown_flags = 0;
-    vk::Buffer m_bound_film, m_bound_overlay;
     vk::raii::CommandPool m_pool{nullptr};
     vk::raii::CommandBuffers m_commands{nullptr};
     vk::raii::Semaphore m_acquired{nullptr};

@@ -8,10 +8,11 @@
 SHARED_BEGIN
 
 // Descriptor set 0 of preview_tonemap.
-const uint PREVIEW_BINDING_FILM = 0u;   // FilmPixel[] (shared/wavefront.h)
+const uint PREVIEW_BINDING_FILM = 0u;   // FilmPixel[] (shared/wavefront.h), R32G32B32A32_UINT view
 const uint PREVIEW_BINDING_IMAGE = 1u;  // uint[] 8-bit RGBA (or BGRA), row-major
 const uint PREVIEW_BINDING_TEXT = 2u;   // uint[]: [0] rows of the text band, then 1 = ink per pixel
-const uint PREVIEW_BINDING_OVERLAY = 3u;  // OverlayPixel[] per film pixel (with PREVIEW_OVERLAY)
+const uint PREVIEW_BINDING_OVERLAY = 3u;  // OverlayPixel[] per film pixel (with PREVIEW_OVERLAY),
+                                          // R32_UINT view
 const uint PREVIEW_BINDING_COUNT = 4u;
 
 const uint PREVIEW_GROUP_SIZE = 8u;  // 8 x 8 pixels per workgroup
@@ -41,6 +42,7 @@ struct OverlayPixel {
 };
 
 const uint OVERLAY_DRAWN = 0xff000000u;
+const uint OVERLAY_PIXEL_TEXELS = 2u;  // 32-bit texels
 
 // An overlay pixel shows unless the film's surface there is nearer than the drawn point (with a
 // little slack for the depth's mean over the pixel); where the film has no depth (no sample
@@ -64,7 +66,7 @@ SHARED_END
 #include <cstddef>
 namespace vkskel::shared {
 static_assert(sizeof(PreviewPush) == 32);
-static_assert(sizeof(OverlayPixel) == 8);
+static_assert(sizeof(OverlayPixel) == 4 * OVERLAY_PIXEL_TEXELS);
 static_assert(offsetof(OverlayPixel, depth) == 4);
 }  // namespace vkskel::shared
 #endif

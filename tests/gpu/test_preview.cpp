@@ -1,7 +1,8 @@
 // The windowed preview under Xvfb on lavapipe, validation layers on: a fixed number of frames
 // gives the headless render's image, scripted keys switch NEE and exposure, K draws the
 // skeleton overlay over the image (not into the film) and takes it away again, a resize
-// recreates the swapchain cleanly, --stats records the session, and without a display
+// recreates the swapchain cleanly, a window larger than one storage-buffer binding shows without
+// a validation message, --stats records the session, and without a display
 // --preview fails with one line. The window tests skip, saying why, where Xvfb cannot start.
 #include <poll.h>
 #include <signal.h>
@@ -284,6 +285,22 @@ TEST_F(Preview, ResizeScreenshotKeyAndEscape) {
     EXPECT_EQ(read_exr(dir.file("shot.exr")).width, 96u);
     EXPECT_EQ(read_exr(dir.file("shot-1.exr")).width, 96u);
     EXPECT_EQ(read_png(dir.file("shot-1.png")).width, 96);
+}
+
+// A window whose film is larger than one storage-buffer binding (lavapipe: 128 MiB, 2^21
+// pixels of 64 bytes) is shown without a validation message: the tone map reads the film
+// through a texel view.
+TEST_F(Preview, WindowLargerThanOneStorageBufferBinding) {
+    TempDir dir;
+    RunResult run = run_vkskel("--scene " + cornell() +
+                               " --preview --width 1600 --height 1400 --max-depth 1 --spp 1 "
+                               "--preview-frames 3 --screenshot " +
+                               dir.file("shot.png"));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+    EXPECT_FALSE(contains(run.stderr_text, "validation")) << run.stderr_text;
+    Png shot = read_png(dir.file("shot.png"));
+    EXPECT_EQ(shot.width, 1600);
+    EXPECT_EQ(shot.height, 1400);
 }
 
 // K with mis: screenshots (P) before, with and after the overlay. With it, the PNG differs
