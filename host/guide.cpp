@@ -199,4 +199,12 @@ void set_guide_params(shared::RenderParams& params, const Guide& guide,
             shared::RENDER_GUIDE | (options.visibility ? shared::RENDER_GUIDE_VISIBILITY : 0u);
 }
 
+void check_node_grid_capacity(const Guide& guide, uint64_t max_texels, const std::string& device) {
+    if (guide.node_grid.size() <= max_texels) return;
+    throw Error("the skeleton's node grid has " + std::to_string(guide.node_grid.size()) +
+                " voxels, more than " + device +
+                " can read from one texel buffer (maxTexelBufferElements " +
+                std::to_string(max_texels) + "): use fewer --voxels");
+}
+
 }  // namespace vkskel

@@ -5,6 +5,7 @@
 // arrays the kernels read (node grid, importance points, parameters).
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "host/bvh.h"
@@ -64,6 +65,10 @@ Guide build_guide(const Scene& scene, const Bvh& bvh, const GuideOptions& option
 
 // Whether some node has a lobe toward some light.
 bool guides_anything(const Guide& guide);
+
+// Throws Error when the node grid has more voxels than the device's maxTexelBufferElements (it
+// is read through one texel buffer, a texel per voxel).
+void check_node_grid_capacity(const Guide& guide, uint64_t max_texels, const std::string& device);
 
 // Fills the guidance fields of the kernels' parameters.
 void set_guide_params(shared::RenderParams& params, const Guide& guide,

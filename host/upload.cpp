@@ -17,16 +17,6 @@ vk::raii::BufferView make_rgba8_view(const Device& device, const Buffer& texels)
         {{}, texels.handle(), vk::Format::eR8G8B8A8Unorm, 0, texels.size() / 4 * 4});
 }
 
-// The node grid is read through one R32_UINT texel buffer, a texel per voxel.
-void check_node_grid_capacity(const Guide& guide, const Device& device) {
-    uint64_t max_texels = device.limits().maxTexelBufferElements;
-    if (guide.node_grid.size() <= max_texels) return;
-    throw Error("the skeleton's node grid has " + std::to_string(guide.node_grid.size()) +
-                " voxels, more than " + device.info().name +
-                " can read from one texel buffer (maxTexelBufferElements " +
-                std::to_string(max_texels) + "): use fewer --voxels");
-}
-
 }  // namespace
 
 SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& bvh,
@@ -43,7 +33,9 @@ SceneBuffers upload_scene(const Device& device, const GpuScene& gpu, const Bvh& 
     buffers.shading_texels = make_uint4_view(device, buffers.shading);
     buffers.material_texels = make_uint4_view(device, buffers.materials);
     buffers.light_texels = make_uint4_view(device, buffers.lights);
-    if (guide) check_node_grid_capacity(*guide, device);
+    if (guide)
+        check_node_grid_capacity(*guide, device.limits().maxTexelBufferElements,
+                                 device.info().name);
     buffers.node_grid = make_buffer(device, guide ? guide->node_grid : std::vector<int32_t>{});
     buffers.importance = make_buffer(device, guide ? guide->importance : std::vector<glm::vec4>{});
     buffers.node_grid_texels = make_uint_view(device, buffers.node_grid);

@@ -29,7 +29,7 @@ target_include_directories(vkskel_test_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vkskel_test_stats PUBLIC glm::glm)
 
 vkskel_tests(unit unit vkskel_scene vkskel_bvh vkskel_gpu_scene vkskel_output vkskel_cli vkskel_shared vkskel_test_stats
-             vkskel_preview_view)
+             vkskel_preview_view vkskel_guide)
 vkskel_tests(skeleton unit vkskel_skeleton)
 if(VKSKEL_GPU_TESTS)
   # Running vkskel as a user would, writing test scenes, comparing images by their variance.
