@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "host/device.h"
@@ -14,7 +15,8 @@ class Buffer {
 public:
     Buffer() = default;
     // A device-local storage buffer of `size` bytes (at least 16), usable for transfers,
-    // indirect dispatch, texel buffer views and as a uniform buffer.
+    // indirect dispatch, texel buffer views and as a uniform buffer; throws Error past the
+    // device's max_allocation().
     Buffer(const Device& device, vk::DeviceSize size);
 
     vk::Buffer handle() const { return *m_buffer; }
@@ -49,6 +51,9 @@ vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer,
                                      vk::DeviceSize bytes = VK_WHOLE_SIZE);
 // The same as R32_UINT texels (what the path queues are read through).
 vk::raii::BufferView make_uint_view(const Device& device, const Buffer& buffer);
+
+// A size for messages: "N MiB", rounded up.
+std::string mebibytes(vk::DeviceSize bytes);
 
 // A buffer holding `items` (or 16 zero bytes when empty: Vulkan has no empty buffers).
 template <typename T>

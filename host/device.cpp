@@ -125,6 +125,20 @@ uint32_t find_compute_queue(const vk::raii::PhysicalDevice& physical, const std:
     throw Error(name + ": no compute queue");
 }
 
+// The largest single allocation (see Device::max_allocation).
+vk::DeviceSize largest_allocation(const vk::raii::PhysicalDevice& physical) {
+    vk::DeviceSize most = physical
+                              .getProperties2<vk::PhysicalDeviceProperties2,
+                                              vk::PhysicalDeviceMaintenance3Properties>()
+                              .get<vk::PhysicalDeviceMaintenance3Properties>()
+                              .maxMemoryAllocationSize;
+    vk::PhysicalDeviceMemoryProperties memory = physical.getMemoryProperties();
+    vk::DeviceSize largest_heap = 0;
+    for (uint32_t i = 0; i < memory.memoryHeapCount; ++i)
+        largest_heap = std::max(largest_heap, memory.memoryHeaps[i].size);
+    return std::min(most, largest_heap);
+}
+
 // Checks what the kernels need and says which one is missing.
 void check_features(const vk::raii::PhysicalDevice& physical, const std::string& name) {
     if (physical.getProperties().apiVersion < VK_API_VERSION_1_2)
@@ -146,6 +160,7 @@ Device::Device(const DeviceOptions& options) {
     m_info = describe(m_physical, index);
     check_features(m_physical, m_info.name);
     m_limits = m_physical.getProperties().limits;
+    m_max_allocation = largest_allocation(m_physical);
     m_queue_family = find_compute_queue(m_physical, m_info.name);
 
     float priority = 1.0f;

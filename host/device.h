@@ -38,6 +38,9 @@ public:
     const vk::raii::Queue& queue() const { return m_queue; }
     uint32_t queue_family() const { return m_queue_family; }
     const vk::PhysicalDeviceLimits& limits() const { return m_limits; }
+    // The largest single allocation: maxMemoryAllocationSize, and no more than the largest
+    // memory heap.
+    vk::DeviceSize max_allocation() const { return m_max_allocation; }
 
     // Validation messages seen so far (each is also printed to stderr).
     uint32_t validation_messages() const { return m_messages->load(); }
@@ -55,6 +58,7 @@ private:
     vk::raii::CommandPool m_pool{nullptr};
     uint32_t m_queue_family = 0;
     vk::PhysicalDeviceLimits m_limits;
+    vk::DeviceSize m_max_allocation = 0;
     DeviceInfo m_info;
     std::unique_ptr<std::atomic<uint32_t>> m_messages = std::make_unique<std::atomic<uint32_t>>(0);
 };

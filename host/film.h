@@ -10,6 +10,7 @@ namespace vkskel {
 
 class Film {
 public:
+    // Throws Error when the film is larger than one allocation of the device.
     Film(const Device& device, uint32_t width, uint32_t height);
 
     const Buffer& buffer() const { return m_pixels; }

@@ -1,10 +1,14 @@
 // Bad input at the command line, as a user meets it: one line on stderr, a non-zero exit, and
 // no output file. And the accepted-with-a-warning cases.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "host/cli.h"
+#include "host/device.h"
+#include "shared/wavefront.h"
 #include "support/gltf_writer.h"
 #include "support/run_vkskel.h"
 
@@ -52,6 +56,25 @@ TEST(CliErrors, AbsurdSizes) {
     TempDir dir;
     expect_refused(dir, "--scene " + cornell() + " --height 100000", "height");
     expect_refused(dir, "--scene " + cornell() + " --spp 0", "spp");
+}
+
+// A film larger than the device allocates at once (lavapipe: 2 GiB, 2^25 pixels) is refused in
+// one line before any rendering. Skipped where the largest image the command line takes fits.
+TEST(CliErrors, FilmLargerThanOneAllocation) {
+    Device device(DeviceOptions{});
+    uint64_t pixels = device.max_allocation() / sizeof(shared::FilmPixel) + 1;
+    auto side = uint64_t(std::ceil(std::sqrt(double(pixels))));
+    if (side * side > kMaxImagePixels)
+        GTEST_SKIP() << device.info().name << " allocates a film of every size the CLI takes";
+    TempDir dir;
+    std::string out = dir.file("out.exr"), size = std::to_string(side);
+    RunResult run = run_vkskel("--scene " + cornell() + " --width " + size + " --height " + size +
+                               " --spp 1 --sampling brdf --quiet --out " + out);
+    EXPECT_NE(run.exit_code, 0);
+    EXPECT_EQ(line_count(run.stderr_text), 1) << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(size + "x" + size + " film"), std::string::npos)
+        << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(CliErrors, UnknownOptionAndBadDevice) {
