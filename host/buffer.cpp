@@ -60,15 +60,21 @@ vk::raii::BufferView make_texel_view(const Device& device, const Buffer& buffer,
                                 {{}, buffer.handle(), format, offset, texels * texel_bytes});
 }
 
+// A size for messages: "N MiB", rounded up.
+std::string mebibytes(vk::DeviceSize bytes) {
+    return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
+}
+
 }  // namespace
 
-Buffer::Buffer(const Device& device, vk::DeviceSize size) : m_size(std::max<vk::DeviceSize>(size, 16)) {
+Buffer::Buffer(const Device& device, vk::DeviceSize size, const std::string& what)
+    : m_size(std::max<vk::DeviceSize>(size, 16)) {
     m_buffer = vk::raii::Buffer(device.device(), {{}, m_size, STORAGE_USAGE});
     auto needs = m_buffer.getMemoryRequirements();
     if (needs.size > device.max_allocation())
-        throw Error(device.info().name + ": a buffer of " + mebibytes(needs.size) +
-                    " is more than it allocates at once (" +
-                    mebibytes(device.max_allocation()) + ")");
+        throw Error(device.info().name + ": " + what + " of " + mebibytes(needs.size) +
+                    " is more than it allocates at once (" + mebibytes(device.max_allocation()) +
+                    ")");
     // Prefer device-local memory the host can map (lavapipe, resizable BAR), then device-local.
     auto local = vk::MemoryPropertyFlagBits::eDeviceLocal;
     auto mappable = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
@@ -105,10 +111,6 @@ void Buffer::download(const Device& device, void* data, vk::DeviceSize bytes) co
         cmd.copyBuffer(*m_buffer, *staging.buffer, vk::BufferCopy(0, 0, bytes));
     });
     std::memcpy(data, staging.mapped, bytes);
-}
-
-std::string mebibytes(vk::DeviceSize bytes) {
-    return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
 }
 
 vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer,

@@ -15,9 +15,9 @@ class Buffer {
 public:
     Buffer() = default;
     // A device-local storage buffer of `size` bytes (at least 16), usable for transfers,
-    // indirect dispatch, texel buffer views and as a uniform buffer; throws Error past the
-    // device's max_allocation().
-    Buffer(const Device& device, vk::DeviceSize size);
+    // indirect dispatch, texel buffer views and as a uniform buffer. Throws Error past the
+    // device's max_allocation(), naming the buffer by `what` (e.g. "a 640x480 film").
+    Buffer(const Device& device, vk::DeviceSize size, const std::string& what = "a buffer");
 
     vk::Buffer handle() const { return *m_buffer; }
     vk::DeviceSize size() const { return m_size; }
@@ -51,9 +51,6 @@ vk::raii::BufferView make_uint4_view(const Device& device, const Buffer& buffer,
                                      vk::DeviceSize bytes = VK_WHOLE_SIZE);
 // The same as R32_UINT texels (what the path queues are read through).
 vk::raii::BufferView make_uint_view(const Device& device, const Buffer& buffer);
-
-// A size for messages: "N MiB", rounded up.
-std::string mebibytes(vk::DeviceSize bytes);
 
 // A buffer holding `items` (or 16 zero bytes when empty: Vulkan has no empty buffers).
 template <typename T>

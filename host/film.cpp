@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <string>
 
-#include "host/error.h"
 #include "shared/wavefront.h"
 
 namespace vkskel {
@@ -38,22 +37,13 @@ std::vector<float> skeleton_layer(const std::vector<shared::FilmPixel>& pixels) 
     return layer;
 }
 
-// The film's size on the device; a film larger than one allocation is refused, in the user's
-// terms.
-vk::DeviceSize film_bytes(const Device& device, uint32_t width, uint32_t height) {
-    vk::DeviceSize bytes = vk::DeviceSize(width) * height * sizeof(shared::FilmPixel);
-    if (bytes > device.max_allocation())
-        throw Error("a " + std::to_string(width) + "x" + std::to_string(height) + " film needs " +
-                    mebibytes(bytes) + " of device memory, more than " + device.info().name +
-                    " allocates at once (" + mebibytes(device.max_allocation()) +
-                    "): render fewer pixels");
-    return bytes;
-}
-
 }  // namespace
 
 Film::Film(const Device& device, uint32_t width, uint32_t height)
-    : m_width(width), m_height(height), m_pixels(device, film_bytes(device, width, height)) {}
+    : m_width(width),
+      m_height(height),
+      m_pixels(device, vk::DeviceSize(width) * height * sizeof(shared::FilmPixel),
+               "a " + std::to_string(width) + "x" + std::to_string(height) + " film") {}
 
 void Film::record_clear(vk::CommandBuffer cmd) const {
     cmd.fillBuffer(m_pixels.handle(), 0, VK_WHOLE_SIZE, 0);

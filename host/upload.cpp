@@ -1,9 +1,6 @@
 #include "host/upload.h"
 
 #include <algorithm>
-#include <string>
-
-#include "host/error.h"
 
 namespace vkskel {
 namespace {
