@@ -34,10 +34,6 @@ inline constexpr int k_step_count = 18;
 inline int step_index(int axis, int orientation, int f_dimension) {
     return axis * 6 + orientation * 3 + (3 - f_dimension);
 }
-// The step of the free pair (f, g) whose f sits in coface slot `slot` of g.
-inline int step_of(const CellNeighbours& g, int slot) {
-    return step_index(g.coface_axis[slot], g.coface_sign[slot] > 0 ? 1 : 0, g.dimension + 1);
-}
 
 struct FreePair {
     uint32_t g;
@@ -199,25 +195,29 @@ private:
             for (int t = 0; t < m_pool.size(); ++t) mark(t);
     }
 
-    // f in L = closure of Border: f or a cell containing f is a border cell.
-    bool in_l(uint32_t f) const {
-        const uint8_t s = m_grid.load(f);
-        if (s & cell::border) return true;
+    // f in L = closure of Border: f or a cell containing f is a border cell. The grid's
+    // states are passed in: a byte store may alias the grid's own pointer, which the compiler
+    // would then load again for every cell.
+    bool in_l(uint8_t* state, uint32_t f) const {
+        auto border = [state](int64_t i) {
+            return std::atomic_ref<uint8_t>(state[i]).load(std::memory_order_relaxed) &
+                   cell::border;
+        };
+        if (border(f)) return true;
         const CellNeighbours& table = m_grid.neighbours_of(f);
-        for (int n = 0; n < table.star_count; ++n) {
-            if (m_grid.load(static_cast<uint32_t>(f + table.star[n])) & cell::border) return true;
-        }
+        for (int n = 0; n < table.star_count; ++n)
+            if (border(f + table.star[n])) return true;
         return false;
     }
 
     // Marks h as queued; true when this call set the mark (the one that pushes h).
-    bool try_queue(uint32_t h, bool concurrent) {
+    static bool try_queue(uint8_t* state, uint32_t h, bool concurrent) {
         if (concurrent)
-            return !(m_grid.atomic(h).fetch_or(cell::queued, std::memory_order_relaxed) &
+            return !(std::atomic_ref<uint8_t>(state[h]).fetch_or(cell::queued,
+                                                                 std::memory_order_relaxed) &
                      cell::queued);
-        uint8_t& s = m_grid.data()[h];
-        if (s & cell::queued) return false;
-        s |= cell::queued;
+        if (state[h] & cell::queued) return false;
+        state[h] |= cell::queued;
         return true;
     }
 
@@ -232,42 +232,24 @@ private:
         // Phase 1: a pair whose f is still present is still free (cofaces only go away); g is
         // off the candidate list either way.
         std::array<uint64_t, 64> removed{};
-        m_pool.for_chunks(
-            m_work_pairs.size(), min_parallel, [&](int thread, size_t begin, size_t end) {
-                uint64_t count = 0;  // stored once, as in scan_candidates
-                for (size_t n = begin; n < end; ++n) {
-                    FreePair& p = m_work_pairs[n];
-                    const uint8_t g_state = m_grid.load(p.g) & ~cell::queued;
-                    if (!(m_grid.load(p.f) & cell::present)) {
-                        m_grid.atomic(p.g).store(g_state, std::memory_order_relaxed);
-                        p.f = k_invalid;
-                        continue;
-                    }
-                    m_policy.removed(p.f, p.g, k);
-                    m_grid.atomic(p.f).store(m_grid.load(p.f) & ~cell::present,
-                                             std::memory_order_relaxed);
-                    m_grid.atomic(p.g).store(g_state & ~cell::present, std::memory_order_relaxed);
-                    ++count;
-                }
-                removed[thread] = count;
-            });
+        m_pool.for_chunks(m_work_pairs.size(), min_parallel,
+                          [&](int thread, size_t begin, size_t end) {
+                              // Stored once, as in scan_candidates.
+                              removed[thread] = remove_pairs(begin, end, k);
+                          });
         // Phase 2: faces of removed cells whose coface count dropped to one are new candidates.
         m_pool.for_chunks(m_work_pairs.size(), min_parallel,
                           [&](int thread, size_t begin, size_t end) {
-                              for (size_t n = begin; n < end; ++n) {
-                                  const FreePair& p = m_work_pairs[n];
-                                  if (p.f == k_invalid) continue;
-                                  switch (f_dimension) {
-                                      case 3:
-                                          visit_pair<3>(p, step, k, thread, concurrent);
-                                          break;
-                                      case 2:
-                                          visit_pair<2>(p, step, k, thread, concurrent);
-                                          break;
-                                      default:
-                                          visit_pair<1>(p, step, k, thread, concurrent);
-                                          break;
-                                  }
+                              switch (f_dimension) {
+                                  case 3:
+                                      visit_pairs<3>(begin, end, step, k, thread, concurrent);
+                                      break;
+                                  case 2:
+                                      visit_pairs<2>(begin, end, step, k, thread, concurrent);
+                                      break;
+                                  default:
+                                      visit_pairs<1>(begin, end, step, k, thread, concurrent);
+                                      break;
                               }
                           });
         uint64_t total = 0;
@@ -275,54 +257,128 @@ private:
         return total;
     }
 
-    // Phase 2 for one removed pair whose f has dimension D: the faces of f and of g.
-    template <int D>
-    void visit_pair(const FreePair& p, int step, uint32_t k, int thread, bool concurrent) {
-        visit_faces<D>(p.f, step, k, thread, concurrent);
-        if constexpr (D > 1) visit_faces<D - 1>(p.g, step, k, thread, concurrent);
+    // Phase 1 for the work pairs [begin, end): those still free go (their f is marked
+    // k_invalid otherwise). Returns how many went. The pointers are held in locals: a byte
+    // store may alias the members they come from.
+    uint64_t remove_pairs(size_t begin, size_t end, uint32_t k) {
+        uint8_t* const state = m_grid.data();
+        FreePair* const pairs = m_work_pairs.data();
+        uint64_t count = 0;
+        for (size_t n = begin; n < end; ++n) {
+            const FreePair p = pairs[n];
+            std::atomic_ref<uint8_t> g(state[p.g]), f(state[p.f]);
+            const uint8_t g_state = g.load(std::memory_order_relaxed) & ~cell::queued;
+            const uint8_t f_state = f.load(std::memory_order_relaxed);
+            if (!(f_state & cell::present)) {
+                g.store(g_state, std::memory_order_relaxed);
+                pairs[n].f = k_invalid;
+                continue;
+            }
+            m_policy.removed(p.f, p.g, k);
+            f.store(f_state & ~cell::present, std::memory_order_relaxed);
+            g.store(g_state & ~cell::present, std::memory_order_relaxed);
+            ++count;
+        }
+        return count;
     }
 
-    // The faces h of a removed cell of dimension D (2D of them, each with 2(4 - D) cofaces, one
-    // of them the removed cell): a face left with one coface is a new candidate pair, with none
-    // a new facet. Inlined: as a call, its register saves and restores were a tenth of the
-    // dates run's instructions.
+    // What the face visits of one step share; the state pointer and the strides are held
+    // here, not read through the grid: a byte store may alias the grid's members.
+    struct StepVisit {
+        uint8_t* state;
+        int64_t y_stride;
+        int64_t z_stride;
+        int step;
+        uint32_t k;
+        int thread;
+        bool concurrent;
+    };
+
+    // Phase 2 for the work pairs [begin, end), whose f have dimension D: the faces of each
+    // removed f and g.
     template <int D>
-    [[gnu::always_inline]] void visit_faces(uint32_t cell_index, int step, uint32_t k, int thread,
-                                            bool concurrent) {
-        constexpr int faces = 2 * D, cofaces = 2 * (4 - D);
-        const CellNeighbours& table = m_grid.neighbours_of(cell_index);
-        // Held in a local: the atomic loads would make the compiler reload it from the grid.
-        uint8_t* const state = m_grid.data();
-        auto present = [state](uint32_t i) {
-            return std::atomic_ref<uint8_t>(state[i]).load(std::memory_order_relaxed) &
+    void visit_pairs(size_t begin, size_t end, int step, uint32_t k, int thread, bool concurrent) {
+        const StepVisit visit{
+            m_grid.data(), m_grid.block_stride(1), m_grid.block_stride(2), step, k, thread,
+            concurrent};
+        const FreePair* const pairs = m_work_pairs.data();
+        for (size_t n = begin; n < end; ++n) {
+            const FreePair p = pairs[n];
+            if (p.f == k_invalid) continue;
+            visit_faces<D>(p.f, p.g, visit);
+            if constexpr (D > 1) visit_faces<D - 1>(p.g, k_invalid, visit);
+        }
+    }
+
+    // The three cell types of dimension 1 or 2 (i = 0, 1, 2): one odd axis, or one even.
+    static constexpr int type_of_dimension(int dimension, int i) {
+        return dimension == 1 ? 1 << i : 7 ^ (1 << i);
+    }
+
+    // visit_faces_of for a removed cell of dimension D, by its type.
+    template <int D>
+    [[gnu::always_inline]] void visit_faces(uint32_t cell, uint32_t gone, StepVisit v) {
+        if constexpr (D == 3) {
+            visit_faces_of<7>(cell, gone, v);
+        } else {
+            switch (CellGrid::type(cell)) {
+                case type_of_dimension(D, 0):
+                    visit_faces_of<type_of_dimension(D, 0)>(cell, gone, v);
+                    break;
+                case type_of_dimension(D, 1):
+                    visit_faces_of<type_of_dimension(D, 1)>(cell, gone, v);
+                    break;
+                default:
+                    visit_faces_of<type_of_dimension(D, 2)>(cell, gone, v);
+                    break;
+            }
+        }
+    }
+
+    // The faces h of a removed cell of this type (2D of them, D its dimension, each with
+    // 2(4 - D) cofaces, one of them the removed cell) but `gone`, the face removed with it: a
+    // face left with one coface is a new candidate pair, with none a new facet. Every other
+    // face is present, X being a complex (closed under faces) before and after each step.
+    // Inlined: as a call, its register saves and restores were a tenth of the dates run's
+    // instructions.
+    template <int Type>
+    [[gnu::always_inline]] void visit_faces_of(uint32_t cell, uint32_t gone, StepVisit v) {
+        static constexpr FaceShape<Type> shape = face_shape<Type>();
+        // Captured by value: a local whose address escapes is read from memory again after
+        // every store.
+        uint8_t* const state = v.state;
+        auto at = [cell, y = v.y_stride, z = v.z_stride](CellOffset o) {
+            return static_cast<int64_t>(cell) + o.constant + o.y * y + o.z * z;
+        };
+        auto present = [state, at](CellOffset o) {
+            return std::atomic_ref<uint8_t>(state[at(o)]).load(std::memory_order_relaxed) &
                    cell::present;
         };
 #pragma GCC unroll 6
-        for (int n = 0; n < faces; ++n) {
-            const uint32_t h = static_cast<uint32_t>(cell_index + table.faces[n]);
-            const uint8_t s = std::atomic_ref<uint8_t>(state[h]).load(std::memory_order_relaxed);
-            if (!(s & cell::present)) continue;
+        for (int n = 0; n < shape.face_count; ++n) {
+            const uint32_t h = static_cast<uint32_t>(at(shape.faces[n]));
+            if (h == gone) continue;
             // Count the present cofaces but the removed cell without branches (the loop is
             // unrolled: a constant count of loads beats early exits that the branch predictor
             // cannot guess).
             int count = 0;
 #pragma GCC unroll 5
-            for (int c = 0; c < cofaces - 1; ++c)
-                count += present(static_cast<uint32_t>(cell_index + table.face_siblings[n][c]));
-            if (count == 0) m_policy.became_facet(h, k, thread);
-            if (count != 1 || !try_queue(h, concurrent)) continue;
+            for (int c = 0; c < shape.sibling_count; ++c) count += present(shape.siblings[n][c]);
+            if (count == 0) m_policy.became_facet(h, v.k, v.thread);
+            if (count != 1 || !try_queue(state, h, v.concurrent)) continue;
             // Freed within the iteration: it goes now, in a later step, if f is in L (unless f
             // goes first, leaving h a facet); else it is a candidate for the next iteration.
-            // The slot of its last coface is looked up only now, once per freed face.
-            int slot = 0;
-            m_grid.present_cofaces(h, &slot);
-            const CellNeighbours& h_table = m_grid.neighbours_of(h);
-            const int h_step = step_of(h_table, slot);
-            const FreePair pair{h, static_cast<uint32_t>(h + h_table.cofaces[slot])};
-            if (h_step > step && removable(h, s) && in_l(pair.f))
-                m_buckets[h_step][thread].push_back(pair);
+            // Its last coface is the one sibling counted present (phase 1 is over: no cell
+            // goes while the faces are visited), found only now, once per freed face.
+            int c = 0;
+            while (c < shape.sibling_count - 1 && !present(shape.siblings[n][c])) ++c;
+            const FreePair pair{h, static_cast<uint32_t>(at(shape.siblings[n][c]))};
+            const uint8_t s = std::atomic_ref<uint8_t>(state[h]).load(std::memory_order_relaxed);
+            const int h_step = step_of_pair(pair);
+            if (h_step > v.step && removable(h, s) && in_l(state, pair.f))
+                m_buckets[h_step][v.thread].push_back(pair);
             else
-                m_next[thread].push_back(pair);
+                m_next[v.thread].push_back(pair);
         }
     }
 

@@ -103,22 +103,6 @@ void CellGrid::build_tables() {
             }
         }
     }
-    // The faces' other cofaces, from the faces' tables (complete now).
-    for (int type = 0; type < 8; ++type) {
-        CellNeighbours& n = m_tables[type];
-        for (int f = 0, axis = 0; axis < 3; ++axis) {
-            if (!((type >> axis) & 1)) continue;
-            const CellNeighbours& face = m_tables[type & ~(1 << axis)];
-            for (int sign = 0; sign < 2; ++sign, ++f) {
-                int listed = 0;
-                for (int c = 0; c < face.coface_count; ++c) {
-                    const int64_t offset = n.faces[f] + face.cofaces[c];
-                    if (offset == 0) continue;  // this cell
-                    n.face_siblings[f][listed++] = offset;
-                }
-            }
-        }
-    }
 }
 
 CellGrid CellGrid::from_void(glm::ivec3 voxel_dims, const std::vector<uint8_t>& void_mask,

@@ -48,10 +48,67 @@ struct CellNeighbours {
     std::array<int8_t, 6> coface_sign{};   // +1 when the coface lies at +axis
     int star_count = 0;                    // every cell strictly containing this one
     std::array<int64_t, 26> star{};
-    // Per face, its cofaces other than this cell, as offsets from this cell (2(4 - dimension) - 1
-    // of them: a face has 2(4 - dimension)).
-    std::array<std::array<int64_t, 5>, 6> face_siblings{};
 };
+
+// An index offset known at compile time up to the grid's y and z block strides (the x block
+// stride is always 8): constant + y * block_stride(1) + z * block_stride(2).
+struct CellOffset {
+    int64_t constant = 0;
+    int y = 0;
+    int z = 0;
+
+    constexpr CellOffset operator+(CellOffset o) const {
+        return {constant + o.constant, y + o.y, z + o.z};
+    }
+};
+
+// The offset from a cell of this type to the cell one step (sign = ±1) along axis: an odd
+// coordinate stepping down, or an even one stepping up, stays in the block.
+constexpr CellOffset step_offset(int type, int axis, int sign) {
+    const int64_t bit = int64_t{1} << axis;
+    const bool odd = (type >> axis) & 1;
+    const int blocks = odd ? (sign > 0 ? 1 : 0) : (sign < 0 ? -1 : 0);
+    CellOffset offset{odd ? -bit : bit};
+    if (axis == 0) offset.constant += 8 * blocks;
+    if (axis == 1) offset.y = blocks;
+    if (axis == 2) offset.z = blocks;
+    return offset;
+}
+
+// A cell type's faces and, per face, its cofaces other than the cell, as compile-time offsets
+// (the faces in the order of CellNeighbours::faces): the collapse's innermost loop
+// reads neighbours at constant offsets from strides held in registers, where a table costs a
+// load per neighbour.
+template <int Type>
+struct FaceShape {
+    static constexpr int dimension = std::popcount(static_cast<unsigned>(Type));
+    static constexpr int face_count = 2 * dimension;
+    static constexpr int sibling_count = 2 * (4 - dimension) - 1;
+    std::array<CellOffset, face_count> faces{};
+    std::array<std::array<CellOffset, sibling_count>, face_count> siblings{};
+};
+
+template <int Type>
+constexpr FaceShape<Type> face_shape() {
+    FaceShape<Type> shape;
+    int n = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (!((Type >> axis) & 1)) continue;
+        for (int sign = -1; sign <= 1; sign += 2, ++n) {
+            shape.faces[n] = step_offset(Type, axis, sign);
+            // The face's cofaces: a step along each of its even axes, but the one back.
+            const int face_type = Type ^ (1 << axis);
+            int c = 0;
+            for (int b = 0; b < 3; ++b) {
+                if ((face_type >> b) & 1) continue;
+                for (int t = -1; t <= 1; t += 2)
+                    if (b != axis || t != -sign)
+                        shape.siblings[n][c++] = shape.faces[n] + step_offset(face_type, b, t);
+            }
+        }
+    }
+    return shape;
+}
 
 class CellGrid {
 public:

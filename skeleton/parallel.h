@@ -32,11 +32,16 @@ private:
     std::vector<Slot> m_slots;
 };
 
-// Replaces out with the threads' lists, thread 0's first, and empties them.
+// Replaces out with the threads' lists, thread 0's first, and empties them. The first list
+// that holds anything is swapped in, not copied (often it is the only one).
 template <class T>
 void gather_lists(PerThread<std::vector<T>>& lists, std::vector<T>& out) {
     out.clear();
     for (size_t t = 0; t < lists.size(); ++t) {
+        if (out.empty()) {
+            out.swap(lists[t]);
+            continue;
+        }
         out.insert(out.end(), lists[t].begin(), lists[t].end());
         lists[t].clear();
     }

@@ -104,21 +104,6 @@ TEST(Complex, NeighbourOffsetsDependOnTheTypeAlone) {
                     const int axes = moved_axes(n.faces[f]);
                     ASSERT_TRUE(axes == 1 || axes == 2 || axes == 4);
                     ASSERT_EQ(axes & type, axes);
-                    // The face's other cofaces: each coface in the face's table but this cell.
-                    const uint32_t h = static_cast<uint32_t>(i + n.faces[f]);
-                    const CellNeighbours& face = grid.neighbours_of(h);
-                    std::vector<int> slots;
-                    for (int c = 0; c + 1 < face.coface_count; ++c) {
-                        const int64_t sibling = i + n.face_siblings[f][c];
-                        ASSERT_NE(sibling, i);
-                        int slot = 0;
-                        while (slot < face.coface_count && h + face.cofaces[slot] != sibling)
-                            ++slot;
-                        ASSERT_LT(slot, face.coface_count);
-                        slots.push_back(slot);
-                    }
-                    std::sort(slots.begin(), slots.end());
-                    ASSERT_EQ(std::unique(slots.begin(), slots.end()), slots.end());
                 }
                 for (int f = 0; f < n.coface_count; ++f) {
                     glm::ivec3 d(0);
@@ -138,6 +123,46 @@ TEST(Complex, NeighbourOffsetsDependOnTheTypeAlone) {
             }
         }
     }
+}
+
+// The compile-time shape of one cell type (what the collapse reads) names the cells of its
+// table: the same faces in the same order, and per face its cofaces in the face's own table but
+// the cell itself.
+template <int Type>
+void expect_shape_of_table(const CellGrid& grid) {
+    constexpr FaceShape<Type> shape = face_shape<Type>();
+    const CellNeighbours& table = grid.neighbours_of_type(Type);
+    const int64_t cell =
+        grid.index(glm::ivec3(2 + (Type & 1), 2 + (Type >> 1 & 1), 2 + (Type >> 2 & 1)));
+    auto offset = [&](CellOffset o) {
+        return o.constant + o.y * grid.block_stride(1) + o.z * grid.block_stride(2);
+    };
+    ASSERT_EQ(shape.face_count, table.face_count) << "type " << Type;
+    for (int n = 0; n < shape.face_count; ++n) {
+        EXPECT_EQ(offset(shape.faces[n]), table.faces[n]) << "type " << Type << ", face " << n;
+        const CellNeighbours& face =
+            grid.neighbours_of(static_cast<uint32_t>(cell + table.faces[n]));
+        std::vector<int64_t> from_shape, from_face;
+        for (int c = 0; c < shape.sibling_count; ++c)
+            from_shape.push_back(offset(shape.siblings[n][c]));
+        for (int c = 0; c < face.coface_count; ++c)
+            if (table.faces[n] + face.cofaces[c] != 0)
+                from_face.push_back(table.faces[n] + face.cofaces[c]);
+        std::sort(from_shape.begin(), from_shape.end());
+        std::sort(from_face.begin(), from_face.end());
+        EXPECT_EQ(from_shape, from_face) << "type " << Type << ", face " << n;
+    }
+}
+
+TEST(Complex, FaceShapesNameTheCellsOfTheTables) {
+    const CellGrid grid(glm::ivec3(5, 3, 4));
+    expect_shape_of_table<1>(grid);
+    expect_shape_of_table<2>(grid);
+    expect_shape_of_table<3>(grid);
+    expect_shape_of_table<4>(grid);
+    expect_shape_of_table<5>(grid);
+    expect_shape_of_table<6>(grid);
+    expect_shape_of_table<7>(grid);
 }
 
 TEST(Complex, CellsOfOneDimensionAreVisitedOnceEach) {
