@@ -369,12 +369,14 @@ private:
             // Freed within the iteration: it goes now, in a later step, if f is in L (unless f
             // goes first, leaving h a facet); else it is a candidate for the next iteration.
             // Its last coface is the one sibling counted present (phase 1 is over: no cell
-            // goes while the faces are visited), found only now, once per freed face.
+            // goes while the faces are visited), found only now, once per freed face; the
+            // pair's step is that sibling's direction from h.
             int c = 0;
             while (c < shape.sibling_count - 1 && !present(shape.siblings[n][c])) ++c;
             const FreePair pair{h, static_cast<uint32_t>(at(shape.siblings[n][c]))};
             const uint8_t s = std::atomic_ref<uint8_t>(state[h]).load(std::memory_order_relaxed);
-            const int h_step = step_of_pair(pair);
+            const uint8_t direction = shape.directions[n][c];
+            const int h_step = step_index(direction >> 1, direction & 1, shape.dimension);
             if (h_step > v.step && removable(h, s) && in_l(state, pair.f))
                 m_buckets[h_step][v.thread].push_back(pair);
             else

@@ -76,9 +76,9 @@ constexpr CellOffset step_offset(int type, int axis, int sign) {
 }
 
 // A cell type's faces and, per face, its cofaces other than the cell, as compile-time offsets
-// (the faces in the order of CellNeighbours::faces): the collapse's innermost loop
-// reads neighbours at constant offsets from strides held in registers, where a table costs a
-// load per neighbour.
+// (the faces in the order of CellNeighbours::faces), each coface with its direction from the
+// face: the collapse's innermost loop reads neighbours at constant offsets from strides held in
+// registers, where a table costs a load per neighbour.
 template <int Type>
 struct FaceShape {
     static constexpr int dimension = std::popcount(static_cast<unsigned>(Type));
@@ -86,6 +86,8 @@ struct FaceShape {
     static constexpr int sibling_count = 2 * (4 - dimension) - 1;
     std::array<CellOffset, face_count> faces{};
     std::array<std::array<CellOffset, sibling_count>, face_count> siblings{};
+    // 2 * axis + 1 when the sibling lies at +axis from the face, 2 * axis when at -axis.
+    std::array<std::array<uint8_t, sibling_count>, face_count> directions{};
 };
 
 template <int Type>
@@ -101,9 +103,11 @@ constexpr FaceShape<Type> face_shape() {
             int c = 0;
             for (int b = 0; b < 3; ++b) {
                 if ((face_type >> b) & 1) continue;
-                for (int t = -1; t <= 1; t += 2)
-                    if (b != axis || t != -sign)
-                        shape.siblings[n][c++] = shape.faces[n] + step_offset(face_type, b, t);
+                for (int t = -1; t <= 1; t += 2) {
+                    if (b == axis && t == -sign) continue;
+                    shape.siblings[n][c] = shape.faces[n] + step_offset(face_type, b, t);
+                    shape.directions[n][c++] = static_cast<uint8_t>(2 * b + (t > 0));
+                }
             }
         }
     }

@@ -127,30 +127,35 @@ TEST(Complex, NeighbourOffsetsDependOnTheTypeAlone) {
 
 // The compile-time shape of one cell type (what the collapse reads) names the cells of its
 // table: the same faces in the same order, and per face its cofaces in the face's own table but
-// the cell itself.
+// the cell itself, each once, with the direction the face's table gives it.
 template <int Type>
 void expect_shape_of_table(const CellGrid& grid) {
     constexpr FaceShape<Type> shape = face_shape<Type>();
     const CellNeighbours& table = grid.neighbours_of_type(Type);
-    const int64_t cell =
-        grid.index(glm::ivec3(2 + (Type & 1), 2 + (Type >> 1 & 1), 2 + (Type >> 2 & 1)));
+    const glm::ivec3 at(2 + (Type & 1), 2 + (Type >> 1 & 1), 2 + (Type >> 2 & 1));
     auto offset = [&](CellOffset o) {
         return o.constant + o.y * grid.block_stride(1) + o.z * grid.block_stride(2);
     };
     ASSERT_EQ(shape.face_count, table.face_count) << "type " << Type;
     for (int n = 0; n < shape.face_count; ++n) {
         EXPECT_EQ(offset(shape.faces[n]), table.faces[n]) << "type " << Type << ", face " << n;
-        const CellNeighbours& face =
-            grid.neighbours_of(static_cast<uint32_t>(cell + table.faces[n]));
-        std::vector<int64_t> from_shape, from_face;
-        for (int c = 0; c < shape.sibling_count; ++c)
-            from_shape.push_back(offset(shape.siblings[n][c]));
-        for (int c = 0; c < face.coface_count; ++c)
-            if (table.faces[n] + face.cofaces[c] != 0)
-                from_face.push_back(table.faces[n] + face.cofaces[c]);
-        std::sort(from_shape.begin(), from_shape.end());
-        std::sort(from_face.begin(), from_face.end());
-        EXPECT_EQ(from_shape, from_face) << "type " << Type << ", face " << n;
+        const CellNeighbours& face = grid.neighbours_of(grid.index(at) + table.faces[n]);
+        ASSERT_EQ(shape.sibling_count, face.coface_count - 1) << "type " << Type;
+        std::vector<int> slots;
+        for (int c = 0; c < shape.sibling_count; ++c) {
+            const int64_t sibling = offset(shape.siblings[n][c]);
+            int slot = 0;
+            while (slot < face.coface_count && table.faces[n] + face.cofaces[slot] != sibling)
+                ++slot;
+            ASSERT_LT(slot, face.coface_count) << "type " << Type << ", face " << n;
+            EXPECT_NE(sibling, 0) << "type " << Type << ", face " << n;
+            EXPECT_EQ(shape.directions[n][c],
+                      2 * face.coface_axis[slot] + (face.coface_sign[slot] > 0))
+                << "type " << Type << ", face " << n << ", sibling " << c;
+            slots.push_back(slot);
+        }
+        std::sort(slots.begin(), slots.end());
+        EXPECT_EQ(std::unique(slots.begin(), slots.end()), slots.end()) << "type " << Type;
     }
 }
 
