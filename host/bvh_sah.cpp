@@ -10,8 +10,12 @@
 namespace vkskel::sah {
 namespace {
 
-// Build parameters. Costs are relative to one ray-triangle test.
-constexpr int kBinCount = 32;
+// Build parameters. Costs are relative to one ray-triangle test. A range of n triangles is
+// binned into n / kTrianglesPerBin bins, at least kMinBins and at most kMaxBins: 32 bins over
+// a whole room cannot tell the floor from the bottoms of the spheres resting on it.
+constexpr uint32_t kMinBins = 64;
+constexpr uint32_t kMaxBins = 1024;
+constexpr uint32_t kTrianglesPerBin = 16;
 constexpr float kNodeCost = 1.0f;
 constexpr float kTriangleCost = 1.0f;
 // Subtrees at least this large are built on a second thread, down to kParallelDepth.
@@ -37,10 +41,11 @@ struct SahSplit {
 struct Binning {
     glm::vec3 origin;
     glm::vec3 scale;  // bins per unit; 0 on axes that cannot be binned
+    int count;        // bins per axis
 
     int bin(glm::vec3 c, int axis) const {
         int b = int((c[axis] - origin[axis]) * scale[axis]);
-        return std::clamp(b, 0, kBinCount - 1);
+        return std::clamp(b, 0, count - 1);
     }
 };
 
@@ -84,8 +89,7 @@ public:
 
 private:
     void measure(uint32_t begin, uint32_t end, Box& box, Box& centroids) const;
-    SahSplit find_sah_split(uint32_t begin, uint32_t end, const Box& box,
-                            const Binning& binning) const;
+    SahSplit find_sah_split(uint32_t begin, uint32_t end, const Box& box, const Binning& binning);
     uint32_t split(uint32_t begin, uint32_t end, uint32_t depth, const Box& box,
                    const Box& centroids);
     uint32_t split_median(uint32_t begin, uint32_t end, const Box& centroids);
@@ -96,6 +100,11 @@ private:
     uint32_t m_max_leaf;
     uint32_t m_max_depth;
     std::vector<Node> m_nodes;
+    // find_sah_split's bins, kept between calls: bounds and triangle counts, axis by axis,
+    // and one axis's right-hand areas.
+    std::vector<Box> m_bin_box;
+    std::vector<uint32_t> m_bin_count;
+    std::vector<float> m_right_area;
 };
 
 // The bounds of the triangles and of their centroids.
@@ -106,45 +115,51 @@ void Builder::measure(uint32_t begin, uint32_t end, Box& box, Box& centroids) co
     }
 }
 
-Binning make_binning(const Box& centroids) {
-    Binning binning{centroids.lo, glm::vec3(0.0f)};
+// The bins of n triangles whose centroids have these bounds.
+Binning make_binning(const Box& centroids, uint32_t n) {
+    int count = int(std::clamp(n / kTrianglesPerBin, kMinBins, kMaxBins));
+    Binning binning{centroids.lo, glm::vec3(0.0f), count};
     for (int axis = 0; axis < 3; ++axis) {
         float extent = centroids.hi[axis] - centroids.lo[axis];
-        float scale = float(kBinCount) / extent;
+        float scale = float(count) / extent;
         if (extent > 0.0f && std::isfinite(scale)) binning.scale[axis] = scale;
     }
     return binning;
 }
 
 SahSplit Builder::find_sah_split(uint32_t begin, uint32_t end, const Box& box,
-                                 const Binning& binning) const {
+                                 const Binning& binning) {
     // Count and bound the triangles per bin, on all three axes in one pass.
-    std::array<std::array<Box, kBinCount>, 3> bin_box{};
-    std::array<std::array<uint32_t, kBinCount>, 3> bin_count{};
+    size_t bins = size_t(binning.count);
+    m_bin_box.assign(3 * bins, Box{});
+    m_bin_count.assign(3 * bins, 0);
     for (uint32_t i = begin; i < end; ++i) {
         for (int axis = 0; axis < 3; ++axis) {
-            int b = binning.bin(m_prims[i].centroid, axis);
-            bin_box[axis][b].grow(m_prims[i].box);
-            ++bin_count[axis][b];
+            size_t b = axis * bins + size_t(binning.bin(m_prims[i].centroid, axis));
+            m_bin_box[b].grow(m_prims[i].box);
+            ++m_bin_count[b];
         }
     }
     // Sweep each axis: right-hand areas from the top, then the cost of every plane.
     SahSplit best;
     float parent_area = box.half_area();
     uint32_t n = end - begin;
+    m_right_area.resize(bins);
+    float* right_area = m_right_area.data();
     for (int axis = 0; axis < 3; ++axis) {
         if (binning.scale[axis] == 0.0f) continue;
-        std::array<float, kBinCount> right_area{};
+        const Box* bin_box = m_bin_box.data() + axis * bins;
+        const uint32_t* bin_count = m_bin_count.data() + axis * bins;
         Box right;
-        for (int b = kBinCount - 1; b > 0; --b) {
-            right.grow(bin_box[axis][b]);
+        for (int b = binning.count - 1; b > 0; --b) {
+            right.grow(bin_box[b]);
             right_area[b] = right.half_area();
         }
         Box left;
         uint32_t left_count = 0;
-        for (int b = 1; b < kBinCount; ++b) {
-            left.grow(bin_box[axis][b - 1]);
-            left_count += bin_count[axis][b - 1];
+        for (int b = 1; b < binning.count; ++b) {
+            left.grow(bin_box[b - 1]);
+            left_count += bin_count[b - 1];
             if (left_count == 0 || left_count == n) continue;
             float area_cost =
                 left.half_area() * float(left_count) + right_area[b] * float(n - left_count);
@@ -174,7 +189,7 @@ uint32_t Builder::split(uint32_t begin, uint32_t end, uint32_t depth, const Box&
                         const Box& centroids) {
     uint32_t n = end - begin;
     if (n <= 1) return end;
-    Binning binning = make_binning(centroids);
+    Binning binning = make_binning(centroids, n);
     SahSplit sah = find_sah_split(begin, end, box, binning);
     bool leaf_is_cheaper = kTriangleCost * float(n) <= sah.cost;
     if (n <= m_max_leaf && leaf_is_cheaper) return end;
